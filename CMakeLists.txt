@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(totalsim VERSION 0.1.0
+  DESCRIPTION "Physics-simulated robot testbed for beacon-based absolute positioning (ToTal)"
+  LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TOTALSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TOTALSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(TOTALSIM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(TOTALSIM_WERROR "Treat warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(TotalsimWarnings)
+include(TotalsimDependencies)
+
+if(TOTALSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Components, bottom-up: localization is pure math on Eigen (usable on a real robot);
+# sim wraps Bullet; robot and sensor sit on sim; scenarios wires everything together.
+add_subdirectory(localization)
+add_subdirectory(sim)
+add_subdirectory(robot)
+add_subdirectory(sensor)
+add_subdirectory(scenarios)
+add_subdirectory(apps/totalsim)
+
+if(TOTALSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TOTALSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

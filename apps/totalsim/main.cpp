@@ -1,0 +1,45 @@
+/// totalsim: the command-line front end. See `totalsim --help` and each `totalsim CMD --help`.
+
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "apps/totalsim/command.hpp"
+
+int main(int argc, char** argv) {
+  using namespace totalsim::app;
+  CLI::App root{"totalsim: a physics-simulated robot testbed for beacon-based absolute positioning"
+                " (ToTal three-object triangulation)."};
+  root.require_subcommand(1);
+  root.set_version_flag("--version", "totalsim 0.1.0");
+
+  std::vector<Command> commands;
+  commands.push_back(AddTriangulateCommand(root));
+  commands.push_back(AddRunCommand(root));
+
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << root.help();
+    return kExitOk;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << root.help("", CLI::AppFormatMode::All);
+    return kExitOk;
+  } catch (const CLI::Success& e) {  // --version
+    return root.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // Help on a subcommand arrives here too: CLI11 prints it and reports success.
+    const int code = root.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  try {
+    for (const Command& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "totalsim: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  return kExitUsage;
+}

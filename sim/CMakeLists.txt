@@ -1,0 +1,1 @@
+# The sim component; see its issue. Sources are added as the component lands.

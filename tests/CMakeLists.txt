@@ -1,0 +1,25 @@
+# totalsim_test(name SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, discovered by ctest.
+# Tests mirror the source tree: tests/<component>/<file>_test.cpp tests <component>/<file>.*.
+function(totalsim_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} totalsim_test_support GTest::gtest_main GTest::gmock
+                                        totalsim_warnings)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+add_library(totalsim_test_support INTERFACE)
+target_include_directories(totalsim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(totalsim_test_support INTERFACE
+  TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TOTALSIM_CLI_PATH="$<TARGET_FILE:totalsim>")
+
+foreach(component localization sim robot sensor scenarios apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
