@@ -12,6 +12,19 @@ function(totalsim_test name)
                        PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
+# totalsim_tests_in_directory(DEPS ... [LABELS ...]): every *_test.cpp of the calling folder
+# becomes its own test binary, named <folder>_<file> (tests/localization/total_test.cpp ->
+# localization_total_test).
+function(totalsim_tests_in_directory)
+  cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  get_filename_component(_folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  foreach(source ${_sources})
+    get_filename_component(_stem ${source} NAME_WE)
+    totalsim_test(${_folder}_${_stem} SOURCES ${source} DEPS ${ARG_DEPS} LABELS ${ARG_LABELS})
+  endforeach()
+endfunction()
+
 add_library(totalsim_test_support INTERFACE)
 target_include_directories(totalsim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(totalsim_test_support INTERFACE

@@ -1,0 +1,65 @@
+#pragma once
+/// Validation of plain parameter structs. Every Validate() in the project throws
+/// ValidationError, which carries the offending field's path (relative to the struct, e.g.
+/// "wheel_radius_m" or "obstacles[2].radius_m") so that the scenario loader can point at the
+/// file line of that key. The message names the field, the value and the allowed range.
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace totalsim {
+
+class ValidationError : public std::invalid_argument {
+ public:
+  ValidationError(std::string field, const std::string& message)
+      : std::invalid_argument(message), field_(std::move(field)) {}
+  /// Path of the offending field, relative to the struct that was validated.
+  const std::string& field() const { return field_; }
+  /// The same error, one level down: prefix + "." + field (or prefix + field for "[i]").
+  ValidationError Nested(const std::string& prefix) const {
+    std::string path = field_.empty() || field_.front() == '[' ? prefix + field_ : prefix + "." + field_;
+    return ValidationError(path, path + ": " + Detail());
+  }
+  /// The message without its leading "field: ".
+  std::string Detail() const {
+    const std::string all = what();
+    const std::string head = field_ + ": ";
+    return all.rfind(head, 0) == 0 ? all.substr(head.size()) : all;
+  }
+
+ private:
+  std::string field_;
+};
+
+namespace detail {
+inline std::string FormatValue(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+}  // namespace detail
+
+/// Throws unless value is finite and in the interval; lo_open/hi_open select ( or [.
+/// Example message: "wheel_radius_m: -0.1 is out of range (0, 1]".
+inline void RequireInRange(const std::string& field, double value, double lo, double hi,
+                           bool lo_open = false, bool hi_open = false) {
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
+                  (hi_open ? value < hi : value <= hi);
+  if (ok) return;
+  throw ValidationError(field, field + ": " + detail::FormatValue(value) + " is out of range " +
+                                   (lo_open ? "(" : "[") + detail::FormatValue(lo) + ", " +
+                                   detail::FormatValue(hi) + (hi_open ? ")" : "]"));
+}
+
+/// Throws unless value is finite.
+inline void RequireFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) {
+    throw ValidationError(field, field + ": " + detail::FormatValue(value) + " is not a finite number");
+  }
+}
+
+}  // namespace totalsim

@@ -1,0 +1,46 @@
+#pragma once
+/// Physical and sensing parameters of the differential-drive robot, and of its controller.
+/// SI units. Base frame B: origin midway between the wheel contact points, x forward, z up.
+/// Validate() throws std::invalid_argument naming the field, the value and the allowed range.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "localization/geometry.hpp"
+
+namespace totalsim::robot {
+
+struct RobotParams {
+  double wheel_radius_m = 0.05;        ///< (m); (0, 1]
+  double wheel_base_m = 0.30;          ///< distance between the wheel contact points (m); (0, 5]
+  double wheel_width_m = 0.02;         ///< (m); (0, 0.5]
+  double mass_kg = 4.0;                ///< chassis mass (kg); (0, 1000]
+  double wheel_mass_kg = 0.2;          ///< each wheel (kg); (0, 100]
+  Eigen::Vector3d chassis_size_m{0.30, 0.24, 0.08};  ///< box length, width, height (m); each > 0
+  double chassis_clearance_m = 0.02;   ///< chassis bottom above ground (m); [0, 1]
+  double wheel_friction = 1.0;         ///< Coulomb coefficient, wheels (STACK.md: 0.2 slips); [0, 10]
+  double max_motor_torque_Nm = 2.0;    ///< per wheel motor (N m); (0, 1000]
+  double max_wheel_speed_rad_s = 20.0; ///< commanded wheel speed limit (rad/s); (0, 1000]
+  double max_wheel_accel_rad_s2 = 0.0; ///< slew limit on commanded wheel speed (rad/s^2); 0 = none; [0, 1e6]
+  int encoder_ticks_per_rev = 2048;    ///< wheel encoder resolution; [1, 1e9]
+  double encoder_tick_noise_std = 0.0; ///< std of an additive Gaussian tick error per reading (ticks); [0, 1e6]
+  void Validate() const;
+};
+
+/// Where a closed-loop controller takes its pose from.
+enum class FeedbackSource { kTruth, kOdometry, kEstimate };
+
+/// Waypoint follower: drives to each waypoint in turn at a cruise speed, steering on the
+/// pose estimate it is given (truth, odometry or the localizer).
+struct ControllerParams {
+  std::vector<Eigen::Vector2d> waypoints_W;  ///< in the world frame (m); at least one
+  double speed_m_s = 0.3;                    ///< cruise speed (m/s); (0, 10]
+  double max_turn_rate_rad_s = 2.0;          ///< |omega| limit (rad/s); (0, 100]
+  double heading_gain = 2.0;                 ///< omega = gain * heading error (1/s); (0, 100]
+  double waypoint_tolerance_m = 0.05;        ///< a waypoint counts as reached within this (m); (0, 10]
+  bool loop = false;                         ///< cycle through the waypoints until the end
+  FeedbackSource feedback = FeedbackSource::kOdometry;
+  void Validate() const;
+};
+
+}  // namespace totalsim::robot
