@@ -4,8 +4,8 @@
 /// "wheel_radius_m" or "obstacles[2].radius_m") so that the scenario loader can point at the
 /// file line of that key. The message names the field, the value and the allowed range.
 
+#include <charconv>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -35,11 +35,11 @@ class ValidationError : public std::invalid_argument {
 };
 
 namespace detail {
+/// Shortest text that reads back as the same double (0.1 prints as "0.1").
 inline std::string FormatValue(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
 }
 }  // namespace detail
 

@@ -8,7 +8,7 @@ function(totalsim_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
                        PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
@@ -31,7 +31,7 @@ target_compile_definitions(totalsim_test_support INTERFACE
   TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TOTALSIM_CLI_PATH="$<TARGET_FILE:totalsim>")
 
-foreach(component localization sim robot sensor scenarios apps)
+foreach(component localization sim robot sensor scenarios render apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -1,0 +1,39 @@
+#pragma once
+/// Internal to sim/: exact ray casting against the static scene in double precision.
+/// Every static solid is a vertical prism standing on the ground (walls, box obstacles, cylinder
+/// obstacles, beacons), so a ray meets it in a few flops; this replaces Bullet's rayTest (about
+/// 1 us per ray here) on the sensor's hot path. The robots are not part of it.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "sim/world.hpp"
+#include "sim/world_config.hpp"
+
+namespace totalsim::sim::detail {
+
+struct Prism {
+  HitKind kind = HitKind::kWall;
+  int id = -1;
+  bool is_box = true;
+  Eigen::Vector2d centre_W = Eigen::Vector2d::Zero();
+  double cos_yaw = 1.0;  ///< box orientation about z
+  double sin_yaw = 0.0;
+  Eigen::Vector2d half_size = Eigen::Vector2d::Zero();  ///< box half extents in its frame (m)
+  double radius = 0.0;                                  ///< cylinder radius (m)
+  double height = 0.0;                                  ///< top at z = height (m)
+  double bounding_radius = 0.0;                         ///< of the footprint, for quick rejection
+};
+
+class StaticScene {
+ public:
+  StaticScene(const ArenaConfig& arena, const std::vector<BeaconConfig>& beacons);
+  /// First hit along from -> to (see World::CastRay); a ray starting inside a solid hits it at
+  /// fraction 0.
+  void Cast(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, RayHit& out) const;
+
+ private:
+  std::vector<Prism> prisms_;
+};
+
+}  // namespace totalsim::sim::detail
