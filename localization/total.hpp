@@ -15,6 +15,7 @@
 #include <span>
 #include <string_view>
 
+#include "localization/detail/beacon_frame.hpp"
 #include "localization/geometry.hpp"
 
 namespace totalsim::localization {
@@ -39,6 +40,10 @@ enum class SingularityStrategy : std::uint8_t {
 enum class HeadingEstimator : std::uint8_t {
   kFirstBeacon,   ///< eq. (28) with B1 only, as the paper does
   kCircularMean,  ///< circular mean of the headings derived from B1, B2 and B3
+  /// Circular mean of the three beacon-derived headings weighted by the robot-beacon distance
+  /// |Bi - R|: arg sum_i (Bi - R) e^{-i phi_i}, no square root. A far beacon's direction is
+  /// less disturbed by a given position error, so it gets the larger weight.
+  kDistanceWeightedMean,
 };
 
 /// Direction in which the sensor measures bearings.
@@ -50,7 +55,7 @@ struct TotalOptions {
   /// Bound on |cot(phi_ij)| under kCotClamp. Paper III-E: 1e8, an angle of about 1e-8 rad.
   /// Must be finite and > 0.
   double cot_clamp = 1e8;
-  HeadingEstimator heading = HeadingEstimator::kCircularMean;
+  HeadingEstimator heading = HeadingEstimator::kDistanceWeightedMean;
   SensorRotation rotation = SensorRotation::kCounterClockwise;
 
   /// Throws std::invalid_argument naming the field, its value and the allowed range.
@@ -113,8 +118,11 @@ class TotalSolver {
   BeaconTriplet p_WBi_;
   TotalOptions options_;
   bool beacons_valid_ = false;
-  // Beacon-only terms with B2 as origin (Algorithm 1, step 1).
+  // Beacon-only terms with B2 as origin (Algorithm 1, step 1), in metres.
   double x1_ = 0, y1_ = 0, x3_ = 0, y3_ = 0;
+  // The same terms scaled by a power of two near the beacon spread, with the products the
+  // algorithm needs (see detail/beacon_frame.hpp).
+  detail::BeaconFrame frame_;
 };
 
 /// One triangulation against a beacon set (builds a TotalSolver; prefer the solver in loops).

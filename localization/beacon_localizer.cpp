@@ -1,0 +1,527 @@
+#include "localization/beacon_localizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "localization/validation.hpp"
+
+namespace totalsim::localization {
+namespace {
+
+// Two refinements of the ranges after the rotation-only first pass: the first pass errs by
+// the translation during the sweep (about v * 0.1 s), which changes a range of metres by a few
+// per cent; each refinement shrinks that error by the same factor.
+constexpr int kCompensationRefinements = 2;
+
+Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& M) { return 0.5 * (M + M.transpose()); }
+
+// Validates before any member is built from the parameters (the buffer allocates).
+const LocalizerParams& Validated(const LocalizerParams& params) {
+  params.Validate();
+  return params;
+}
+
+Eigen::Vector3d PoseVector(const TriangulationResult& r) {
+  return {r.p_WB.x(), r.p_WB.y(), r.theta_WB};
+}
+
+}  // namespace
+
+std::string_view ToString(FusionMode mode) {
+  switch (mode) {
+    case FusionMode::kEkf:
+      return "ekf";
+    case FusionMode::kTotalOnly:
+      return "total_only";
+    case FusionMode::kOdometryOnly:
+      return "odometry_only";
+  }
+  return "unknown";
+}
+
+std::optional<FusionMode> ParseFusionMode(std::string_view text) {
+  for (FusionMode m : {FusionMode::kEkf, FusionMode::kTotalOnly, FusionMode::kOdometryOnly}) {
+    if (text == ToString(m)) return m;
+  }
+  return std::nullopt;
+}
+
+std::string_view ToString(TripletSelection selection) {
+  switch (selection) {
+    case TripletSelection::kMinInvAbsD:
+      return "min_inv_abs_d";
+    case TripletSelection::kMostRecent:
+      return "most_recent";
+  }
+  return "unknown";
+}
+
+std::optional<TripletSelection> ParseTripletSelection(std::string_view text) {
+  for (TripletSelection s : {TripletSelection::kMinInvAbsD, TripletSelection::kMostRecent}) {
+    if (text == ToString(s)) return s;
+  }
+  return std::nullopt;
+}
+
+std::string_view ToString(FixOutcome outcome) {
+  switch (outcome) {
+    case FixOutcome::kAccepted:
+      return "accepted";
+    case FixOutcome::kInitialized:
+      return "initialized";
+    case FixOutcome::kReinitialized:
+      return "reinitialized";
+    case FixOutcome::kNotFused:
+      return "not_fused";
+    case FixOutcome::kRejectedStatus:
+      return "rejected_status";
+    case FixOutcome::kRejectedInvAbsD:
+      return "rejected_inv_abs_d";
+    case FixOutcome::kRejectedInnovation:
+      return "rejected_innovation";
+    case FixOutcome::kRejectedNumerical:
+      return "rejected_numerical";
+  }
+  return "unknown";
+}
+
+void LocalizerParams::Validate() const {
+  if (static_cast<int>(fusion) > static_cast<int>(FusionMode::kOdometryOnly)) {
+    throw ValidationError("fusion", "fusion: " + std::to_string(static_cast<int>(fusion)) +
+                                        " is not one of ekf, total_only, odometry_only");
+  }
+  if (static_cast<int>(triplet_selection) > static_cast<int>(TripletSelection::kMostRecent)) {
+    throw ValidationError(
+        "triplet_selection",
+        "triplet_selection: " + std::to_string(static_cast<int>(triplet_selection)) +
+            " is not one of min_inv_abs_d, most_recent");
+  }
+  RequireInRange("max_inv_abs_d", max_inv_abs_d, 0.0, 1e12, /*lo_open=*/true);
+  RequireInRange("innovation_gate_chi2", innovation_gate_chi2, 0.0, 1e6, /*lo_open=*/true);
+  RequireInRange("bearing_noise_std", bearing_noise_std, 0.0, 0.5);
+  RequireInRange("bearing_reuse_inflation", bearing_reuse_inflation, 1.0, 100.0);
+  RequireInRange("fix_position_std_floor", fix_position_std_floor, 0.0, 1.0, /*lo_open=*/true);
+  RequireInRange("fix_heading_std_floor", fix_heading_std_floor, 0.0, 1.0, /*lo_open=*/true);
+  RequireInRange("max_bearing_age_s", max_bearing_age_s, 0.0, 10.0, /*lo_open=*/true);
+  try {
+    odometry_noise.Validate();
+  } catch (const ValidationError& e) {
+    throw e.Nested("odometry_noise");
+  }
+  RequireFinite("initial_pose_W.x", initial_pose_W.p.x());
+  RequireFinite("initial_pose_W.y", initial_pose_W.p.y());
+  RequireFinite("initial_pose_W.theta", initial_pose_W.theta);
+  RequireInRange("initial_position_std", initial_position_std, 0.0, 100.0, /*lo_open=*/true);
+  RequireInRange("initial_heading_std", initial_heading_std, 0.0, 10.0, /*lo_open=*/true);
+  RequireInRange("reinit_after_rejections", reinit_after_rejections, 0, 1000);
+  RequireInRange("odometry_buffer_capacity", odometry_buffer_capacity, 2, 1 << 20);
+}
+
+OdometryBuffer::OdometryBuffer(std::size_t capacity) {
+  if (capacity < 2) throw std::invalid_argument("OdometryBuffer: capacity must be >= 2");
+  ring_.resize(capacity);
+}
+
+bool OdometryBuffer::Push(double t_s, const Pose2& X_OB) {
+  if (!std::isfinite(t_s) || !X_OB.p.allFinite() || !std::isfinite(X_OB.theta)) return false;
+  if (size_ > 0) {
+    const double newest = newest_t_s();
+    if (t_s < newest) return false;
+    if (t_s == newest) {
+      ring_[(head_ + size_ - 1) % ring_.size()] = {t_s, X_OB};
+      return true;
+    }
+  }
+  if (size_ < ring_.size()) {
+    ring_[(head_ + size_) % ring_.size()] = {t_s, X_OB};
+    ++size_;
+  } else {
+    ring_[head_] = {t_s, X_OB};
+    head_ = (head_ + 1) % ring_.size();
+  }
+  return true;
+}
+
+double OdometryBuffer::oldest_t_s() const {
+  return size_ == 0 ? std::numeric_limits<double>::quiet_NaN() : Get(0).t_s;
+}
+
+double OdometryBuffer::newest_t_s() const {
+  return size_ == 0 ? std::numeric_limits<double>::quiet_NaN() : Get(size_ - 1).t_s;
+}
+
+std::optional<Pose2> OdometryBuffer::At(double t_s) const {
+  if (size_ == 0 || !std::isfinite(t_s) || t_s < Get(0).t_s) return std::nullopt;
+  if (t_s >= Get(size_ - 1).t_s) return Get(size_ - 1).X_OB;
+  // Binary search for the first sample later than t_s; it exists and is not the oldest.
+  std::size_t lo = 0;
+  std::size_t hi = size_ - 1;
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (Get(mid).t_s > t_s) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  const Sample& a = Get(lo - 1);
+  const Sample& b = Get(lo);
+  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return Pose2{a.X_OB.p + u * (b.X_OB.p - a.X_OB.p),
+               WrapToPi(a.X_OB.theta + u * WrapToPi(b.X_OB.theta - a.X_OB.theta))};
+}
+
+Eigen::Matrix3d TotalPoseJacobian(const TotalSolver& solver, const BearingTriplet& phi,
+                                  double step_rad) {
+  Eigen::Matrix3d J = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < 3; ++i) {
+    BearingTriplet plus = phi;
+    BearingTriplet minus = phi;
+    plus[i] += step_rad;
+    minus[i] -= step_rad;
+    const TriangulationResult a = solver.Solve(plus);
+    const TriangulationResult b = solver.Solve(minus);
+    if (!a.ok() || !b.ok())
+      return Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    Eigen::Vector3d diff = PoseVector(a) - PoseVector(b);
+    diff.z() = WrapToPi(diff.z());
+    J.col(i) = diff / (2.0 * step_rad);
+  }
+  return J;
+}
+
+Eigen::Matrix3d TotalFixCovariance(const TotalSolver& solver, const BearingTriplet& phi,
+                                   double bearing_noise_std) {
+  return TotalFixCovariance(solver, phi,
+                            Eigen::Vector3d::Constant(bearing_noise_std * bearing_noise_std));
+}
+
+Eigen::Matrix3d TotalFixCovariance(const TotalSolver& solver, const BearingTriplet& phi,
+                                   const Eigen::Vector3d& bearing_var_rad2) {
+  const Eigen::Matrix3d J = TotalPoseJacobian(solver, phi);
+  return Symmetrized(J * bearing_var_rad2.asDiagonal() * J.transpose());
+}
+
+BeaconLocalizer::BeaconLocalizer(BeaconMap beacons, const LocalizerParams& params)
+    : beacons_(std::move(beacons)),
+      params_(Validated(params)),
+      odometry_(static_cast<std::size_t>(params_.odometry_buffer_capacity)) {
+  if (beacons_.size() < 3) {
+    throw ValidationError("beacons", "beacons: " + std::to_string(beacons_.size()) +
+                                         " beacons given, at least 3 are needed");
+  }
+  for (const auto& [id, p_W] : beacons_) {
+    if (!p_W.allFinite()) {
+      throw ValidationError("beacons",
+                            "beacons: beacon " + std::to_string(id) + " has a non-finite position");
+    }
+    for (const auto& [other_id, other_p_W] : beacons_) {
+      if (other_id > id && other_p_W == p_W) {
+        throw ValidationError("beacons", "beacons: beacons " + std::to_string(id) + " and " +
+                                             std::to_string(other_id) + " coincide");
+      }
+    }
+    latest_.push_back({id, p_W, false, 0.0, 0.0});
+  }
+  const Eigen::Vector3d var0(params_.initial_position_std * params_.initial_position_std,
+                             params_.initial_position_std * params_.initial_position_std,
+                             params_.initial_heading_std * params_.initial_heading_std);
+  ekf_.Reset(params_.initial_pose_W, var0.asDiagonal());
+  initialized_ = params_.initial_pose_known;
+}
+
+void BeaconLocalizer::AddOdometry(double t_s, const Pose2& X_OB) {
+  if ((have_odometry_ && t_s < t_filter_s_) || !odometry_.Push(t_s, X_OB)) {
+    ++counters_.odometry_ignored;
+    return;
+  }
+  if (have_odometry_) {
+    const Pose2 increment = RelativePose(last_X_OB_, X_OB);
+    ekf_.Predict(increment, params_.odometry_noise);
+    if (hypothesis_fixes_ > 0) hypothesis_.Predict(increment, params_.odometry_noise);
+  }
+  have_odometry_ = true;
+  last_X_OB_ = X_OB;
+  t_filter_s_ = t_s;
+}
+
+LocalizerEstimate BeaconLocalizer::estimate() const {
+  return {t_filter_s_, ekf_.pose(), ekf_.covariance(), initialized_};
+}
+
+BearingTriplet BeaconLocalizer::CompensatedBearings(const std::array<std::size_t, 3>& slots,
+                                                    double t_ref, const TotalSolver& solver,
+                                                    Eigen::Vector3d* extra_var, bool* ok) const {
+  BearingTriplet phi{};
+  for (int i = 0; i < 3; ++i) phi[i] = latest_[slots[i]].phi_rad;
+  *ok = true;
+  extra_var->setZero();
+  if (!params_.rolling_scan_compensation || odometry_.empty()) return phi;
+
+  // Motion of the robot from t_i to t_ref, in the robot frame at t_i.
+  const std::optional<Pose2> X_O_ref = odometry_.At(t_ref);
+  std::array<Pose2, 3> motion;
+  for (int i = 0; i < 3; ++i) {
+    const std::optional<Pose2> X_O_i = odometry_.At(latest_[slots[i]].t_s);
+    if (!X_O_i || !X_O_ref) {
+      *ok = false;
+      return phi;
+    }
+    motion[i] = RelativePose(*X_O_i, *X_O_ref);
+  }
+
+  // First pass: the rotation alone, exact for a robot turning on the spot and needing no range.
+  BearingTriplet compensated{};
+  for (int i = 0; i < 3; ++i) compensated[i] = phi[i] - motion[i].theta;
+  TriangulationResult pass = solver.Solve(compensated);
+  std::array<double, 3> rho{0.0, 0.0, 0.0};
+
+  // Refinements: the range rho_i to beacon i at t_i comes from the previous pass (the robot at
+  // t_i is the fix moved back by the motion), not from the filter estimate, so that a wrong
+  // estimate (kidnapping) cannot bias the fix that has to correct it. Then the beacon's
+  // relative position r_i = rho_i (cos phi_i, sin phi_i) at t_i becomes R(-dtheta)(r_i - dp)
+  // at t_ref.
+  for (int k = 0; k < kCompensationRefinements && pass.ok(); ++k) {
+    const Pose2 X_W_ref{pass.p_WB, pass.theta_WB};
+    for (int i = 0; i < 3; ++i) {
+      const Pose2 X_W_i = Compose(X_W_ref, Inverse(motion[i]));
+      rho[i] = (latest_[slots[i]].p_W - X_W_i.p).norm();
+      const Eigen::Vector2d r_i = rho[i] * Eigen::Vector2d(std::cos(phi[i]), std::sin(phi[i]));
+      const double c = std::cos(motion[i].theta);
+      const double s = std::sin(motion[i].theta);
+      const Eigen::Vector2d d = r_i - motion[i].p;
+      compensated[i] = std::atan2(-s * d.x() + c * d.y(), c * d.x() + s * d.y());
+    }
+    pass = solver.Solve(compensated);
+  }
+  // The compensation inherits the odometry uncertainty of the motion it uses: the heading
+  // variance directly, the position variance across the line of sight divided by rho^2.
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Matrix3d Q = OdometryIncrementCovariance(motion[i], params_.odometry_noise);
+    (*extra_var)[i] = Q(2, 2) + (rho[i] > 0.0 ? Q(1, 1) / (rho[i] * rho[i]) : 0.0);
+  }
+  return compensated;
+}
+
+FixRecord BeaconLocalizer::BuildFix(const std::array<std::size_t, 3>& slots) const {
+  FixRecord fix;
+  const BeaconTriplet p_WBi{latest_[slots[0]].p_W, latest_[slots[1]].p_W, latest_[slots[2]].p_W};
+  const TotalSolver solver(p_WBi);
+  fix.t_s = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    fix.beacon_ids[i] = latest_[slots[i]].id;
+    fix.detection_t_s[i] = latest_[slots[i]].t_s;
+    fix.t_s = std::max(fix.t_s, latest_[slots[i]].t_s);
+  }
+  bool ok = true;
+  Eigen::Vector3d extra_var;
+  fix.phi_rad = CompensatedBearings(slots, fix.t_s, solver, &extra_var, &ok);
+  fix.bearing_var_rad2 =
+      Eigen::Vector3d::Constant(params_.bearing_noise_std * params_.bearing_noise_std) + extra_var;
+  fix.result = ok ? solver.Solve(fix.phi_rad) : TriangulationResult{};
+  return fix;
+}
+
+bool BeaconLocalizer::ShiftToFilterTime(const FixRecord& fix, Pose2* z, Eigen::Matrix3d* R) const {
+  *z = Pose2{fix.result.p_WB, fix.result.theta_WB};
+  *R = fix.R;
+  if (!have_odometry_) return true;
+  const std::optional<Pose2> X_O_fix = odometry_.At(fix.t_s);
+  if (!X_O_fix) return false;
+  // The motion from the fix time to the filter time; identity when the fix is newer than the
+  // newest odometry sample (no extrapolation).
+  const Pose2 motion = RelativePose(*X_O_fix, last_X_OB_);
+  const Eigen::Matrix3d F = ComposeJacobianFirst(*z, motion);
+  const Eigen::Matrix3d G = ComposeJacobianSecond(*z);
+  *R = Symmetrized(F * fix.R * F.transpose() +
+                   G * OdometryIncrementCovariance(motion, params_.odometry_noise) * G.transpose());
+  *z = Compose(*z, motion);
+  return true;
+}
+
+FixOutcome BeaconLocalizer::GateAndFuse(FixRecord& fix) {
+  if (!fix.result.ok()) return FixOutcome::kRejectedStatus;
+  if (!(fix.result.inv_abs_d <= params_.max_inv_abs_d)) return FixOutcome::kRejectedInvAbsD;
+  Pose2 z;
+  Eigen::Matrix3d R;
+  if (!fix.R.allFinite() || !ShiftToFilterTime(fix, &z, &R) || !R.allFinite()) {
+    return FixOutcome::kRejectedNumerical;
+  }
+  if (!initialized_) {
+    if (!ekf_.Reset(z, R)) return FixOutcome::kRejectedNumerical;
+    initialized_ = true;
+    return FixOutcome::kInitialized;
+  }
+  // Evaluated in every mode, for the log: how far the fix lies from the estimate.
+  fix.mahalanobis_sq = ekf_.MahalanobisSq(z, R);
+  switch (params_.fusion) {
+    case FusionMode::kOdometryOnly:
+      return FixOutcome::kNotFused;
+    case FusionMode::kTotalOnly:
+      // Every fix that passes the status and 1/|D| gates becomes the estimate.
+      return ekf_.Reset(z, R) ? FixOutcome::kAccepted : FixOutcome::kRejectedNumerical;
+    case FusionMode::kEkf:
+      break;
+  }
+  if (!std::isfinite(fix.mahalanobis_sq)) return FixOutcome::kRejectedNumerical;
+  if (fix.mahalanobis_sq <= params_.innovation_gate_chi2) {
+    if (!ekf_.Correct(z, R)) return FixOutcome::kRejectedNumerical;
+    hypothesis_fixes_ = 0;
+    return FixOutcome::kAccepted;
+  }
+  return TrackSecondHypothesis(z, R) ? FixOutcome::kReinitialized : FixOutcome::kRejectedInnovation;
+}
+
+bool BeaconLocalizer::TrackSecondHypothesis(const Pose2& z, const Eigen::Matrix3d& R) {
+  if (params_.reinit_after_rejections == 0) return false;
+  // The fix either extends the second hypothesis (it agrees with it) or starts a new one.
+  if (hypothesis_fixes_ > 0 && hypothesis_.MahalanobisSq(z, R) <= params_.innovation_gate_chi2 &&
+      hypothesis_.Correct(z, R)) {
+    ++hypothesis_fixes_;
+  } else {
+    hypothesis_fixes_ = hypothesis_.Reset(z, R) ? 1 : 0;
+  }
+  const int needed =
+      std::max(params_.reinit_after_rejections, static_cast<int>(beacons_.size()) + 1);
+  if (hypothesis_fixes_ < needed) return false;
+  ekf_ = hypothesis_;
+  hypothesis_fixes_ = 0;
+  ++counters_.reinitializations;
+  return true;
+}
+
+void BeaconLocalizer::Count(FixOutcome outcome) {
+  ++counters_.fixes_total;
+  switch (outcome) {
+    case FixOutcome::kAccepted:
+    case FixOutcome::kInitialized:
+    case FixOutcome::kReinitialized:
+      ++counters_.fixes_accepted;
+      break;
+    case FixOutcome::kNotFused:
+      ++counters_.fixes_not_fused;
+      break;
+    case FixOutcome::kRejectedStatus:
+      ++counters_.fixes_rejected;
+      ++counters_.rejected_status;
+      break;
+    case FixOutcome::kRejectedInvAbsD:
+      ++counters_.fixes_rejected;
+      ++counters_.rejected_inv_abs_d;
+      break;
+    case FixOutcome::kRejectedInnovation:
+      ++counters_.fixes_rejected;
+      ++counters_.rejected_innovation;
+      break;
+    case FixOutcome::kRejectedNumerical:
+      ++counters_.fixes_rejected;
+      ++counters_.rejected_numerical;
+      break;
+  }
+}
+
+std::optional<FixRecord> BeaconLocalizer::AddDetection(const BeaconDetection& detection) {
+  ++counters_.detections_total;
+  if (!std::isfinite(detection.t_s) || !std::isfinite(detection.phi_rad)) {
+    ++counters_.detections_ignored_invalid;
+    return std::nullopt;
+  }
+  const auto it = std::lower_bound(latest_.begin(), latest_.end(), detection.beacon_id,
+                                   [](const LatestBearing& slot, int id) { return slot.id < id; });
+  if (it == latest_.end() || it->id != detection.beacon_id) {
+    ++counters_.detections_ignored_unknown_id;
+    return std::nullopt;
+  }
+  if (it->seen && detection.t_s < it->t_s) {
+    ++counters_.detections_ignored_stale;
+    return std::nullopt;
+  }
+  const double phi =
+      params_.rotation == SensorRotation::kClockwise ? -detection.phi_rad : detection.phi_rad;
+  it->seen = true;
+  it->t_s = detection.t_s;
+  it->phi_rad = WrapToPi(phi);
+  const std::size_t k = static_cast<std::size_t>(it - latest_.begin());
+
+  // A bearing is usable when recent enough and, once odometry flows, covered by the buffer
+  // (compensation and the shift to the filter time interpolate it).
+  const double t_min_buffer =
+      odometry_.empty() ? -std::numeric_limits<double>::infinity() : odometry_.oldest_t_s();
+  const auto usable = [&](const LatestBearing& b) {
+    return b.seen && std::abs(b.t_s - detection.t_s) <= params_.max_bearing_age_s &&
+           b.t_s >= t_min_buffer;
+  };
+  if (!usable(*it)) {
+    ++counters_.detections_without_triplet;
+    return std::nullopt;
+  }
+  std::vector<std::size_t> others;
+  for (std::size_t s = 0; s < latest_.size(); ++s) {
+    if (s != k && usable(latest_[s])) others.push_back(s);
+  }
+
+  const auto sorted = [](std::size_t a, std::size_t b, std::size_t c) {
+    std::array<std::size_t, 3> slots{a, b, c};
+    std::sort(slots.begin(), slots.end());
+    return slots;
+  };
+  const auto span_ok = [&](const std::array<std::size_t, 3>& slots) {
+    double lo = latest_[slots[0]].t_s;
+    double hi = lo;
+    for (std::size_t s : slots) {
+      lo = std::min(lo, latest_[s].t_s);
+      hi = std::max(hi, latest_[s].t_s);
+    }
+    return hi - lo <= params_.max_bearing_age_s;
+  };
+
+  std::optional<FixRecord> best;
+  if (params_.triplet_selection == TripletSelection::kMostRecent) {
+    // Most recent first; ties broken by id (slot order) for determinism.
+    std::stable_sort(others.begin(), others.end(),
+                     [&](std::size_t a, std::size_t b) { return latest_[a].t_s > latest_[b].t_s; });
+    if (others.size() >= 2 && span_ok(sorted(k, others[0], others[1]))) {
+      best = BuildFix(sorted(k, others[0], others[1]));
+    }
+  } else {
+    // Every triplet that contains the new bearing; the smallest 1/|D| among the ok ones wins
+    // (eq. (31)); if none is ok, the first one is reported as rejected.
+    for (std::size_t a = 0; a < others.size(); ++a) {
+      for (std::size_t b = a + 1; b < others.size(); ++b) {
+        const std::array<std::size_t, 3> slots = sorted(k, others[a], others[b]);
+        if (!span_ok(slots)) continue;
+        FixRecord candidate = BuildFix(slots);
+        const bool better =
+            !best || (candidate.result.ok() &&
+                      (!best->result.ok() || candidate.result.inv_abs_d < best->result.inv_abs_d));
+        if (better) best = std::move(candidate);
+      }
+    }
+  }
+  if (!best) {
+    ++counters_.detections_without_triplet;
+    return std::nullopt;
+  }
+
+  if (best->result.ok()) {
+    const TotalSolver solver(BeaconTriplet{beacons_.at(best->beacon_ids[0]),
+                                           beacons_.at(best->beacon_ids[1]),
+                                           beacons_.at(best->beacon_ids[2])});
+    const Eigen::Vector3d floor(params_.fix_position_std_floor * params_.fix_position_std_floor,
+                                params_.fix_position_std_floor * params_.fix_position_std_floor,
+                                params_.fix_heading_std_floor * params_.fix_heading_std_floor);
+    // Eq. (31) to first order: R = J Sigma_phi J^T, Sigma_phi = inflation * diag(var_i).
+    best->R = params_.bearing_reuse_inflation *
+                  TotalFixCovariance(solver, best->phi_rad, best->bearing_var_rad2) +
+              Eigen::Matrix3d(floor.asDiagonal());
+  }
+  best->outcome = GateAndFuse(*best);
+  Count(best->outcome);
+  last_fix_ = best;
+  return best;
+}
+
+}  // namespace totalsim::localization

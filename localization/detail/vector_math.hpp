@@ -1,0 +1,168 @@
+#pragma once
+/// Branch-free, vectorizable double-precision sin/cos and atan2 for the ToTal kernels.
+///
+/// GCC vectorizes calls to libm only under -ffast-math, which would also let it assume that no
+/// NaN or infinity occurs and so break the validity checks. These functions use only +, -, *, /,
+/// comparisons, selects and bit casts, so a loop over them vectorizes under the default
+/// floating-point model, and the scalar solver uses the same code (batch and scalar agree).
+///
+/// Every operation is executed unconditionally and only its result selected: with the default
+/// -ftrapping-math, GCC does not if-convert `c ? x / y : z`, which would leave a branch in the
+/// loop and stop vectorization.
+///
+/// Every function is always_inline: a call in the loop would stop vectorization.
+///
+/// Accuracy: about 1-2 ulp. Range: SinCos needs |x| <= kMaxSinCosArg (callers fall back to libm
+/// beyond); Atan2 takes any finite input.
+
+#include <bit>
+#include <cstdint>
+
+namespace totalsim::localization::detail {
+
+/// Largest |x| for which SinCos reduces exactly: n = round(x * 2/pi) must stay below 2^20 so
+/// that n * kPio2Hi (33 significant bits) is exact.
+inline constexpr double kMaxSinCosArg = 1.0e6;
+
+// pi/2 = kPio2Hi + kPio2Mid + kPio2Lo (33 + 33 + 53 bits, about 1e-37 relative error).
+inline constexpr double kPio2Hi = 0x1.921fb54400000p+0;
+inline constexpr double kPio2Mid = 0x1.0b4611a600000p-34;
+inline constexpr double kPio2Lo = 0x1.3198a2e037073p-69;
+inline constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
+inline constexpr double kInvTwoPi = 0x1.45f306dc9c883p-3;
+// Double-double pi/2 and pi for the atan2 quadrant corrections.
+inline constexpr double kPio2DdHi = 0x1.921fb54442d18p+0;
+inline constexpr double kPio2DdLo = 0x1.1a62633145c07p-54;
+inline constexpr double kPiDdHi = 0x1.921fb54442d18p+1;
+inline constexpr double kPiDdLo = 0x1.1a62633145c07p-53;
+// Adding and subtracting 1.5 * 2^52 rounds a double of magnitude < 2^51 to the nearest integer.
+inline constexpr double kRoundMagic = 0x1.8p52;
+
+/// Rounds to the nearest integer (ties to even); |x| < 2^51. Branch-free, no libm call.
+[[gnu::always_inline]] inline double RoundToInt(double x) {
+  return (x + kRoundMagic) - kRoundMagic;
+}
+
+/// True when x is neither NaN nor infinite (a plain comparison, valid without -ffast-math).
+[[gnu::always_inline]] inline bool IsFinite(double x) { return (x - x) == 0.0; }
+
+struct SinCosResult {
+  double sin;
+  double cos;
+};
+
+/// sin(x) and cos(x) for |x| <= kMaxSinCosArg: Cody-Waite reduction by pi/2 to |r| <= pi/4,
+/// then Taylor polynomials whose truncation error is below 1e-19 on that interval.
+[[gnu::always_inline]] inline SinCosResult SinCos(double x) {
+  const double shifted = x * kTwoOverPi + kRoundMagic;
+  const double n = shifted - kRoundMagic;
+  // The low bits of the shifted value hold n in two's complement: the quadrant is n mod 4.
+  const std::uint64_t quadrant = std::bit_cast<std::uint64_t>(shifted) & 3u;
+  const double r = ((x - n * kPio2Hi) - n * kPio2Mid) - n * kPio2Lo;
+  const double r2 = r * r;
+  // sin r = r - r^3/3! + ... + r^17/17!;  cos r = 1 - r^2/2! + ... + r^18/18!.
+  // Estrin's scheme (pairs, then powers r^4 and r^8): a short dependency chain for the scalar
+  // solver, the same operation count as Horner's.
+  const double r4 = r2 * r2;
+  const double r8 = r4 * r4;
+  const double sp =
+      ((-1.0 / 6.0 + r2 * (1.0 / 120.0)) + r4 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0))) +
+      r8 * ((-1.0 / 39916800.0 + r2 * (1.0 / 6227020800.0)) +
+            r4 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)));
+  const double cp =
+      ((1.0 / 24.0 + r2 * (-1.0 / 720.0)) + r4 * (1.0 / 40320.0 + r2 * (-1.0 / 3628800.0))) +
+      r8 * ((1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0)) +
+            r4 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)));
+  const double sin_r = r + r * r2 * sp;
+  const double cos_r = (1.0 - 0.5 * r2) + r2 * r2 * cp;
+  const bool swap = (quadrant & 1u) != 0;
+  const double s = swap ? cos_r : sin_r;
+  const double c = swap ? sin_r : cos_r;
+  // Quadrants 2 and 3 negate sin; quadrants 1 and 2 negate cos.
+  const bool neg_s = (quadrant & 2u) != 0;
+  const bool neg_c = ((quadrant + 1u) & 2u) != 0;
+  return {neg_s ? -s : s, neg_c ? -c : c};
+}
+
+/// atan(u) for |u| <= 1/8: Taylor series to u^19 (truncation below 1e-20).
+[[gnu::always_inline]] inline double AtanSmall(double u) {
+  const double u2 = u * u;
+  const double u4 = u2 * u2;
+  const double u8 = u4 * u4;
+  const double p =
+      ((-1.0 / 3.0 + u2 * (1.0 / 5.0)) + u4 * (-1.0 / 7.0 + u2 * (1.0 / 9.0))) +
+      u8 * (((-1.0 / 11.0 + u2 * (1.0 / 13.0)) + u4 * (-1.0 / 15.0 + u2 * (1.0 / 17.0))) +
+            u8 * (-1.0 / 19.0));
+  return u + u * u2 * p;
+}
+
+/// atan2(y, x) in [-pi, pi] for finite y, x, with the signs of zero handled like std::atan2. The
+/// ratio t = min/max in [0, 1] is reduced around the nearest c = k/4 (k = 0..4): atan t = atan c +
+/// atan((t - c) / (1 + t c)), |argument| <= 1/8 (to rounding). k comes from comparisons of min
+/// with multiples of max (exact: the multipliers are small dyadic numbers), so that the only
+/// division is u = (min - c max) / (max + c min).
+[[gnu::always_inline]] inline double Atan2(double y, double x) {
+  const double ax = x < 0.0 ? -x : x;
+  const double ay = y < 0.0 ? -y : y;
+  const bool swap = ay > ax;
+  const double num = swap ? ax : ay;
+  const double max = swap ? ay : ax;
+  const double den = max > 0.0 ? max : 1.0;  // 0/0 -> 0
+  const double k = (num >= 0.125 * den ? 1.0 : 0.0) + (num >= 0.375 * den ? 1.0 : 0.0) +
+                   (num >= 0.625 * den ? 1.0 : 0.0) + (num >= 0.875 * den ? 1.0 : 0.0);
+  const double c = 0.25 * k;
+  const double u = (num - c * den) / (den + c * num);
+  // atan(k/4) as double-double, by a chain of two-way selects (a five-way ?: chain becomes a
+  // PHI node that GCC's if-conversion refuses).
+  double base_hi = 0.0, base_lo = 0.0;
+  base_hi = k > 0.5 ? 0x1.f5b75f92c80ddp-3 : base_hi;
+  base_lo = k > 0.5 ? 0x1.8ab6e3cf7afbdp-57 : base_lo;
+  base_hi = k > 1.5 ? 0x1.dac670561bb4fp-2 : base_hi;
+  base_lo = k > 1.5 ? 0x1.a2b7f222f65e2p-56 : base_lo;
+  base_hi = k > 2.5 ? 0x1.4978fa3269ee1p-1 : base_hi;
+  base_lo = k > 2.5 ? 0x1.2419a87f2a458p-56 : base_lo;
+  base_hi = k > 3.5 ? 0x1.921fb54442d18p-1 : base_hi;
+  base_lo = k > 3.5 ? 0x1.1a62633145c07p-55 : base_lo;
+  double a = base_hi + (base_lo + AtanSmall(u));
+  const double a_swapped = (kPio2DdHi - a) + kPio2DdLo;
+  a = swap ? a_swapped : a;
+  const double a_reflected = (kPiDdHi - a) + kPiDdLo;
+  const bool x_negative = std::bit_cast<std::int64_t>(x) < 0;
+  a = x_negative ? a_reflected : a;
+  const bool y_negative = std::bit_cast<std::int64_t>(y) < 0;
+  return y_negative ? -a : a;
+}
+
+/// 1/sqrt(x) for finite x >= 0x1p-1000 (well inside the normal range); 0 for smaller x (zero,
+/// subnormal or negative), NaN for NaN. Newton's iteration from a bit-level seed (relative error
+/// below 3.5 %, squared by each step): about 2 ulp after four steps. No sqrt: GCC keeps
+/// __builtin_sqrt a libm call with a branch (errno) unless the whole translation unit is built
+/// with -fno-math-errno, and that branch stops vectorization; #pragma GCC optimize does not reach
+/// it.
+[[gnu::always_inline]] inline double InvSqrt(double x) {
+  constexpr std::uint64_t kSeedMagic = 0x5fe6eb50c7b537a9u;
+  double y = std::bit_cast<double>(kSeedMagic - (std::bit_cast<std::uint64_t>(x) >> 1));
+  const double h = 0.5 * x;
+  y += y * (0.5 - h * y * y);
+  y += y * (0.5 - h * y * y);
+  y += y * (0.5 - h * y * y);
+  y += y * (0.5 - h * y * y);
+  return x >= 0x1p-1000 ? y : (x == x ? 0.0 : x);
+}
+
+/// x reduced to [-pi, pi] by subtracting the nearest multiple of 2*pi (|x| <= kMaxSinCosArg).
+[[gnu::always_inline]] inline double ReduceTwoPi(double x) {
+  const double n = RoundToInt(x * kInvTwoPi);
+  // 2*pi = 4 * (kPio2Hi + kPio2Mid + kPio2Lo); n * 4 * kPio2Hi is exact for |n| < 2^20.
+  return ((x - n * (4.0 * kPio2Hi)) - n * (4.0 * kPio2Mid)) - n * (4.0 * kPio2Lo);
+}
+
+/// Wraps an angle in [-2*pi, 2*pi] to (-pi, pi] with one correction by 2*pi.
+[[gnu::always_inline]] inline double WrapOnce(double a) {
+  constexpr double kPi = kPiDdHi;
+  constexpr double kTwoPi = 2.0 * kPiDdHi;
+  a -= a > kPi ? kTwoPi : 0.0;
+  return a + (a <= -kPi ? kTwoPi : 0.0);
+}
+
+}  // namespace totalsim::localization::detail

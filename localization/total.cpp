@@ -1,0 +1,216 @@
+#include "localization/total.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "localization/detail/total_kernel.hpp"
+
+namespace totalsim::localization {
+namespace {
+
+using detail::BearingTrig;
+using detail::HeadingMode;
+using detail::LaneResult;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TriangulationResult InvalidResult() { return {}; }
+
+TriangulationResult DegenerateResult() {
+  TriangulationResult r;
+  r.inv_abs_d = kInf;
+  r.status = TriangulationStatus::kDegenerate;
+  return r;
+}
+
+/// Two beacons are coincident when they differ by no more than the rounding of their
+/// coordinates: the problem then has no unique answer whatever the bearings.
+bool Coincident(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double tol =
+      4.0 * detail::kEps * std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  return (a - b).cwiseAbs().maxCoeff() <= tol;
+}
+
+double HeadingFor(HeadingEstimator estimator, const detail::BeaconFrame& f, double x, double y,
+                  double phi1, const BearingTrig& t) {
+  switch (estimator) {
+    case HeadingEstimator::kFirstBeacon:
+      return detail::Heading<HeadingMode::kFirstBeacon>(f, x, y, phi1, t);
+    case HeadingEstimator::kCircularMean:
+      return detail::Heading<HeadingMode::kCircularMean>(f, x, y, phi1, t);
+    case HeadingEstimator::kDistanceWeightedMean:
+      break;
+  }
+  return detail::Heading<HeadingMode::kDistanceWeightedMean>(f, x, y, phi1, t);
+}
+
+std::string EnumValue(std::uint8_t v) { return std::to_string(static_cast<unsigned>(v)); }
+
+}  // namespace
+
+std::string_view ToString(TriangulationStatus status) {
+  switch (status) {
+    case TriangulationStatus::kOk:
+      return "ok";
+    case TriangulationStatus::kDegenerate:
+      return "degenerate";
+    case TriangulationStatus::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+void TotalOptions::Validate() const {
+  if (singularity != SingularityStrategy::kExactLimit &&
+      singularity != SingularityStrategy::kCotClamp) {
+    throw std::invalid_argument(
+        "TotalOptions.singularity = " + EnumValue(static_cast<std::uint8_t>(singularity)) +
+        ": must be kExactLimit or kCotClamp");
+  }
+  if (!(std::isfinite(cot_clamp) && cot_clamp > 0.0)) {
+    throw std::invalid_argument("TotalOptions.cot_clamp = " + std::to_string(cot_clamp) +
+                                ": must be finite and > 0");
+  }
+  if (heading != HeadingEstimator::kFirstBeacon && heading != HeadingEstimator::kCircularMean &&
+      heading != HeadingEstimator::kDistanceWeightedMean) {
+    throw std::invalid_argument(
+        "TotalOptions.heading = " + EnumValue(static_cast<std::uint8_t>(heading)) +
+        ": must be kFirstBeacon, kCircularMean or kDistanceWeightedMean");
+  }
+  if (rotation != SensorRotation::kCounterClockwise && rotation != SensorRotation::kClockwise) {
+    throw std::invalid_argument(
+        "TotalOptions.rotation = " + EnumValue(static_cast<std::uint8_t>(rotation)) +
+        ": must be kCounterClockwise or kClockwise");
+  }
+}
+
+TotalSolver::TotalSolver(const BeaconTriplet& p_WBi, const TotalOptions& options)
+    : p_WBi_(p_WBi), options_(options) {
+  options_.Validate();
+  for (const Eigen::Vector2d& b : p_WBi_) {
+    if (!b.allFinite()) return;
+  }
+  if (Coincident(p_WBi_[0], p_WBi_[1]) || Coincident(p_WBi_[1], p_WBi_[2]) ||
+      Coincident(p_WBi_[2], p_WBi_[0])) {
+    return;
+  }
+  // Algorithm 1, step 1: B2 as origin.
+  x1_ = p_WBi_[0].x() - p_WBi_[1].x();
+  y1_ = p_WBi_[0].y() - p_WBi_[1].y();
+  x3_ = p_WBi_[2].x() - p_WBi_[1].x();
+  y3_ = p_WBi_[2].y() - p_WBi_[1].y();
+  const double spread = std::max({std::abs(x1_), std::abs(y1_), std::abs(x3_), std::abs(y3_)});
+  if (!std::isfinite(spread)) return;  // the differences overflow
+
+  detail::BeaconFrame& f = frame_;
+  int exponent = 0;
+  std::frexp(spread, &exponent);
+  f.scale = std::ldexp(1.0, exponent);
+  f.inv_scale2 = std::ldexp(1.0, -2 * exponent);
+  f.b2x = p_WBi_[1].x();
+  f.b2y = p_WBi_[1].y();
+  f.x1 = x1_ / f.scale;
+  f.y1 = y1_ / f.scale;
+  f.x3 = x3_ / f.scale;
+  f.y3 = y3_ / f.scale;
+  f.x1p3 = f.x1 + f.x3;
+  f.y1p3 = f.y1 + f.y3;
+  f.x3m1 = f.x3 - f.x1;
+  f.y3m1 = f.y3 - f.y1;
+  f.dot13 = f.x1 * f.x3 + f.y1 * f.y3;
+  f.cross13 = f.x1 * f.y3 - f.x3 * f.y1;
+  f.collinear = std::abs(f.cross13) <=
+                detail::kCollinearTol * (std::abs(f.x1 * f.y3) + std::abs(f.x3 * f.y1));
+  beacons_valid_ = true;
+}
+
+TriangulationResult TotalSolver::Solve(const BearingTriplet& phi) const {
+  if (!beacons_valid_) return InvalidResult();
+  // A clockwise sensor measures -phi (paper III-B: the sign of every cot changes).
+  const double sign = options_.rotation == SensorRotation::kClockwise ? -1.0 : 1.0;
+  double p1 = sign * phi[0], p2 = sign * phi[1], p3 = sign * phi[2];
+  if (!(std::isfinite(p1) && std::isfinite(p2) && std::isfinite(p3))) return InvalidResult();
+  // The rounding the bearings carry, from their magnitudes as given (before any reduction).
+  const double tau = detail::LineThreshold(p1, p2, p3);
+  // Past ~2e15 rad an ulp of a bearing exceeds half a radian: no direction is left in it, every
+  // bearing difference is indistinguishable from 0 or pi, and no pose follows.
+  if (tau >= 1.0) return DegenerateResult();
+  if (std::max({std::abs(p1), std::abs(p2), std::abs(p3)}) > 0.5 * detail::kMaxSinCosArg) {
+    // Outside the polynomial's range: std::remainder removes the multiples of 2*pi exactly.
+    p1 = std::remainder(p1, kTwoPi);
+    p2 = std::remainder(p2, kTwoPi);
+    p3 = std::remainder(p3, kTwoPi);
+  }
+  const detail::BeaconFrame& f = frame_;
+  const BearingTrig t = detail::ComputeTrig(p1, p2, p3);
+
+  LaneResult lane{};
+  if (options_.singularity == SingularityStrategy::kExactLimit) {
+    const bool on12 = std::abs(t.s12) <= tau;
+    const bool on23 = std::abs(t.s23) <= tau;
+    const bool on31 = std::abs(t.s13) <= tau;
+    const int on_lines = int{on12} + int{on23} + int{on31};
+    // On two beacon lines: at a beacon, or on the line of collinear beacons.
+    if (on_lines >= 2 || (on_lines == 1 && f.collinear)) return DegenerateResult();
+    if (on_lines == 1) {
+      // Algorithm 2 with (i, j, k) = (1, 2, 3), (2, 3, 1) or (3, 1, 2) for phi_12, phi_23 or
+      // phi_31 at 0 or pi, and T = cot(phi_k - phi_j).
+      detail::LimitResult r{};
+      if (on12) {
+        r = detail::Algorithm2(f.x1, f.y1, 0.0, 0.0, f.x3, f.y3, t.c23 / t.s23);
+      } else if (on23) {
+        r = detail::Algorithm2(0.0, 0.0, f.x3, f.y3, f.x1, f.y1, t.c13 / -t.s13);
+      } else {
+        r = detail::Algorithm2(f.x3, f.y3, f.x1, f.y1, 0.0, 0.0, t.c12 / t.s12);
+      }
+      lane = {r.x, r.y, 0.0, detail::kCodeOk};
+    } else {
+      lane = detail::Algorithm1(f, t, kInf);
+    }
+  } else {
+    const double clamp = options_.cot_clamp;
+    auto saturated = [&](double s, double c) {
+      return std::abs(s) <= tau || std::abs(s) * clamp <= std::abs(c);
+    };
+    // Collinear beacons and every cot clamped: the robot is on (within the clamp angle of)
+    // their line, where no position is defined.
+    if (f.collinear && saturated(t.s12, t.c12) && saturated(t.s23, t.c23) &&
+        saturated(t.s13, t.c13)) {
+      return DegenerateResult();
+    }
+    lane = detail::Algorithm1(f, t, clamp);
+  }
+  if (lane.code != detail::kCodeOk) return DegenerateResult();
+
+  TriangulationResult result;
+  result.p_WB = {f.b2x + f.scale * lane.x, f.b2y + f.scale * lane.y};
+  result.theta_WB = HeadingFor(options_.heading, f, lane.x, lane.y, p1, t);
+  result.inv_abs_d = lane.inv_abs_d;
+  // Safety net for extreme beacon scales: never a non-finite number with status ok.
+  if (!(result.p_WB.allFinite() && std::isfinite(result.theta_WB) &&
+        std::isfinite(result.inv_abs_d))) {
+    return DegenerateResult();
+  }
+  result.status = TriangulationStatus::kOk;
+  return result;
+}
+
+TriangulationResult Triangulate(const BeaconTriplet& p_WBi, const BearingTriplet& phi,
+                                const TotalOptions& options) {
+  return TotalSolver(p_WBi, options).Solve(phi);
+}
+
+BearingTriplet ExactBearings(const BeaconTriplet& p_WBi, const Pose2& X_WB,
+                             SensorRotation rotation) {
+  BearingTriplet phi{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Eigen::Vector2d v = p_WBi[i] - X_WB.p;
+    const double ccw = std::atan2(v.y(), v.x()) - X_WB.theta;
+    phi[i] = WrapToPi(rotation == SensorRotation::kClockwise ? -ccw : ccw);
+  }
+  return phi;
+}
+
+}  // namespace totalsim::localization
