@@ -31,6 +31,7 @@ add_subdirectory(localization)
 add_subdirectory(sim)
 add_subdirectory(robot)
 add_subdirectory(sensor)
+add_subdirectory(render)
 add_subdirectory(scenarios)
 add_subdirectory(apps/totalsim)
 

@@ -1,0 +1,9 @@
+# Milliseconds per 1280x960 snapshot (render + PNG); goal <= 60 ms.
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE totalsim_render benchmark::benchmark totalsim_warnings)
+
+# Writes docs/images/example_top.png and example_perspective.png (the README pictures):
+#   build/release/bench/render/render_examples [OUT_DIR]
+add_executable(render_examples render_examples.cpp)
+target_link_libraries(render_examples PRIVATE totalsim_render totalsim_warnings)
+target_compile_definitions(render_examples PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

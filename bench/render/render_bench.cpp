@@ -1,0 +1,121 @@
+// Google Benchmark: one 1280x960 snapshot of the square-loop frame, render and PNG.
+//   build/release/bench/render/render_bench --benchmark_repetitions=10
+//       --benchmark_report_aggregates_only=true
+// "Time" is wall-clock; "CPU" is the CPU time of the whole process (llvmpipe's rasterizer
+// threads included), which does not depend on what else the machine is running.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+#include "render/example_scene.hpp"
+#include "render/renderer.hpp"
+
+namespace render = totalsim::render;
+
+namespace {
+
+render::RenderOptions Options(render::View view) {
+  render::RenderOptions options;
+  options.width = 1280;
+  options.height = 960;
+  options.view = view;
+  return options;
+}
+
+std::string TempPng() {
+  return "/tmp/totalsim_render_bench_" + std::to_string(::getpid()) + ".png";
+}
+
+void BM_SnapshotToPng(benchmark::State& state) {
+  render::Renderer renderer;
+  const auto scene = render::SquareLoopScene();
+  const auto frame = render::SquareLoopFrame();
+  const auto options = Options(static_cast<render::View>(state.range(0)));
+  const std::string path = TempPng();
+  render::Image image;
+  for (auto _ : state) {
+    renderer.Render(scene, frame, options, &image);
+    render::WritePng(path, image);
+  }
+  std::remove(path.c_str());
+  state.SetLabel(state.range(0) == 0 ? "top" : "perspective");
+}
+BENCHMARK(BM_SnapshotToPng)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+void BM_RenderOnly(benchmark::State& state) {
+  render::Renderer renderer;
+  const auto scene = render::SquareLoopScene();
+  const auto frame = render::SquareLoopFrame();
+  const auto options = Options(static_cast<render::View>(state.range(0)));
+  render::Image image;
+  for (auto _ : state) {
+    renderer.Render(scene, frame, options, &image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.SetLabel(state.range(0) == 0 ? "top" : "perspective");
+}
+BENCHMARK(BM_RenderOnly)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// Anti-aliasing variants of the top view: 0 none, 1 MSAA 4x, 2 supersampling 2x.
+void BM_RenderAntiAliasing(benchmark::State& state) {
+  render::Renderer renderer;
+  const auto scene = render::SquareLoopScene();
+  const auto frame = render::SquareLoopFrame();
+  auto options = Options(render::View::kTop);
+  const int mode = static_cast<int>(state.range(0));
+  options.msaa_samples = mode == 1 ? 4 : 0;
+  options.supersampling = mode == 2 ? 2 : 1;
+  render::Image image;
+  for (auto _ : state) {
+    renderer.Render(scene, frame, options, &image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.SetLabel(mode == 0 ? "none" : mode == 1 ? "msaa4" : "ss2");
+}
+BENCHMARK(BM_RenderAntiAliasing)
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+void BM_WritePng(benchmark::State& state) {
+  render::Renderer renderer;
+  const render::Image image = renderer.Render(render::SquareLoopScene(), render::SquareLoopFrame(),
+                                              Options(render::View::kTop));
+  const std::string path = TempPng();
+  const render::PngOptions png{.compression_level = static_cast<int>(state.range(0))};
+  for (auto _ : state) render::WritePng(path, image, png);
+  std::remove(path.c_str());
+}
+BENCHMARK(BM_WritePng)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(6)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+void BM_CreateRenderer(benchmark::State& state) {
+  for (auto _ : state) {
+    render::Renderer renderer;
+    benchmark::DoNotOptimize(&renderer);
+  }
+}
+BENCHMARK(BM_CreateRenderer)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,100 @@
+#pragma once
+/// Plain input of the renderer, independent of the simulator: what the world looks like
+/// (SceneDescription, fixed for a run), what happens in one frame (FrameState) and how to
+/// draw it (RenderOptions). SI units (m, s, rad) in the world frame W (Z up, arena centred on
+/// the origin); picture sizes in pixels. Validate() throws totalsim::ValidationError naming
+/// the field, the value and the allowed range.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "localization/geometry.hpp"
+#include "sim/world_config.hpp"
+
+namespace totalsim::render {
+
+/// The robot's shape, as far as drawing needs it (a subset of robot::RobotParams plus the
+/// sensor turret, which the physics does not model).
+struct RobotGeometry {
+  double wheel_radius_m = 0.05;                      ///< (m); (0, 1]
+  double wheel_base_m = 0.30;                        ///< wheel contact distance (m); (0, 5]
+  double wheel_width_m = 0.02;                       ///< (m); (0, 0.5]
+  Eigen::Vector3d chassis_size_m{0.30, 0.24, 0.08};  ///< length, width, height (m); each (0, 5]
+  double chassis_clearance_m = 0.02;                 ///< chassis bottom above ground (m); [0, 1]
+  double turret_radius_m = 0.035;                    ///< sensor turret on top (m); (0, 1]
+  double turret_height_m = 0.05;                     ///< (m); (0, 1]
+  void Validate() const;
+};
+
+/// The static world of a run: arena (size, walls, obstacles), beacons and robot shape.
+struct SceneDescription {
+  sim::ArenaConfig arena;                  ///< walls around arena.size_m, obstacles inside
+  std::vector<sim::BeaconConfig> beacons;  ///< any number; colour and label by id
+  RobotGeometry robot;
+  /// Checks every field (sizes positive and finite, positions finite).
+  void Validate() const;
+};
+
+/// The sensor ray to draw: from the turret centre along the turret angle.
+struct SensorRay {
+  double theta_BS_rad = 0.0;  ///< turret angle relative to the robot heading (rad); finite
+  double length_m = 1.0;      ///< (m); [0, 1000]
+};
+
+/// Everything that changes from frame to frame.
+struct FrameState {
+  double time_s = 0.0;                      ///< simulated time shown in the panel (s); finite
+  Pose2 X_WB;                               ///< robot base pose in W
+  std::vector<Eigen::Vector2d> truth_W;     ///< true path so far (m)
+  std::vector<Eigen::Vector2d> estimate_W;  ///< positioning estimates (m)
+  std::vector<Eigen::Vector2d> odometry_W;  ///< dead-reckoning path (m)
+  std::optional<SensorRay> sensor_ray;      ///< drawn if set and the overlay is on
+  std::vector<Eigen::Vector2d> rejected_W;  ///< fixes the localizer rejected (m)
+  std::string title;                        ///< e.g. the scenario name; UTF-8
+  std::vector<std::string> text_lines;      ///< e.g. error figures, one per line; UTF-8
+  /// Checks that every number is finite (NaN points would silently vanish from the picture).
+  void Validate() const;
+};
+
+/// The camera.
+enum class View {
+  kTop,          ///< orthographic, straight down, metric (with a scale bar)
+  kPerspective,  ///< 3-D overview with Lambert shading
+};
+
+/// Optional parts of the picture.
+struct Overlays {
+  bool grid = true;            ///< 1 m major and 0.1 m minor lines on the arena floor
+  bool legend = true;          ///< the side panel's legend (text lines are always shown)
+  bool beacon_labels = true;   ///< id next to each beacon
+  bool critic_circle = true;   ///< circle through the first three beacons (ToTal's singularity)
+  bool sensor_ray = true;      ///< FrameState::sensor_ray
+  bool rejected_fixes = true;  ///< FrameState::rejected_W
+  bool scale_bar = true;       ///< top view only
+  bool axis_labels = true;     ///< metre labels on the major grid lines, top view only
+};
+
+/// How to draw a frame.
+struct RenderOptions {
+  int width = 1280;  ///< output width (px); [16, 8192]
+  int height = 960;  ///< output height (px); [16, 8192]
+  View view = View::kTop;
+  Overlays overlays;
+  bool side_panel = true;  ///< title, time, text lines and legend in a panel on the right
+  bool analytic_antialiasing = true;  ///< top view: anti-alias flat outlines with one-pixel
+                                      ///< alpha fringes instead of MSAA (about 10x cheaper on
+                                      ///< llvmpipe); the perspective view always uses MSAA
+  int msaa_samples = 4;         ///< multisample anti-aliasing; one of 0, 1, 2, 4, 8 (0, 1: off)
+  int supersampling = 1;        ///< render at this factor and box-filter down; 1 or 2. If the
+                                ///< GL cannot do msaa_samples, 2 is used instead of MSAA
+  double azimuth_deg = -62.0;   ///< perspective: direction the camera looks from, CCW from +x
+  double elevation_deg = 48.0;  ///< perspective: camera above the horizon (deg); [5, 90]
+  double fov_y_deg = 35.0;      ///< perspective: vertical field of view (deg); [5, 120]
+  double text_scale = 1.0;      ///< multiplies every text size and line width; [0.25, 8]
+  /// Checks every field; the error names it (e.g. "width: 0 is out of range [16, 8192]").
+  void Validate() const;
+};
+
+}  // namespace totalsim::render

@@ -1,0 +1,24 @@
+#pragma once
+/// The adapter from a scenario to the renderer's scene. Header-only on purpose: it only reads
+/// plain fields of scenarios::Scenario, so totalsim_render does not link totalsim_scenarios.
+
+#include "render/scene.hpp"
+#include "scenarios/scenario.hpp"
+
+namespace totalsim::render {
+
+/// The static scene of a scenario: its arena (walls, obstacles), beacons and robot shape.
+/// The turret, which the physics does not model, keeps RobotGeometry's defaults.
+inline SceneDescription SceneFromScenario(const scenarios::Scenario& scenario) {
+  SceneDescription scene;
+  scene.arena = scenario.arena;
+  scene.beacons = scenario.beacons;
+  scene.robot.wheel_radius_m = scenario.robot.wheel_radius_m;
+  scene.robot.wheel_base_m = scenario.robot.wheel_base_m;
+  scene.robot.wheel_width_m = scenario.robot.wheel_width_m;
+  scene.robot.chassis_size_m = scenario.robot.chassis_size_m;
+  scene.robot.chassis_clearance_m = scenario.robot.chassis_clearance_m;
+  return scene;
+}
+
+}  // namespace totalsim::render
