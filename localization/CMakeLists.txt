@@ -1,4 +1,4 @@
 # Pure math on Eigen: no Bullet, no OSMesa. Usable on a real robot.
 totalsim_component(totalsim_localization
-  SOURCES total.cpp total_batch.cpp baselines.cpp pose_ekf.cpp beacon_localizer.cpp
+  SOURCES total.cpp total_batch.cpp baselines.cpp error_map.cpp pose_ekf.cpp beacon_localizer.cpp
   DEPS Eigen3::Eigen)
