@@ -1,0 +1,137 @@
+#pragma once
+/// The rotating beacon sensor, simulated as the physical device: a turret on the chassis spins
+/// at SensorParams::rotation_hz, its horizontal beam is ray-cast through the sim::World, and an
+/// angular encoder (the turret angle relative to the chassis) is latched at each beacon edge.
+///
+/// Usage, once per physics step, after world.Step():
+///   sensor::BeaconSensor sensor(params, seed);            // validates, throws ValidationError
+///   for (const auto& d : sensor.Update(world, world.time_s(), body.TruePose())) {
+///     localizer.AddDetection(d);                          // d.beacon_id, d.t_s, d.phi_rad
+///   }
+///
+/// Model:
+///   - Rays. A ray is cast each time the turret angle psi(t) = psi_0 +/- 2 pi f t (relative to
+///     the chassis; + for ccw) reaches one of the grid angles k * 2 pi / rays_per_rev (fixed
+///     relative to the chassis, so a static robot sees stable edges). Each Update() casts every ray
+///     of (t_prev, t_s], from the turret axis at height_m, horizontally, max_range_m long. The
+///     chassis pose of ray j is interpolated between the previous and the current true pose (linear
+///     in x, y and shortest-arc heading): the rolling scan of a moving robot. The chassis is
+///     assumed level.
+///   - Passes. Robot bodies are invisible to rays; the first hit wins, so obstacles, walls and
+///     other beacons occlude. A pass of beacon k is a run of consecutive rays hitting k; it
+///     ends at the first ray that does not (an occlusion ends it there). Passes span steps and
+///     the 2 pi wrap of the turret angle.
+///   - Edges. The beam crosses a beacon edge somewhere between the last ray before the change
+///     and the first ray after it; the sensor takes the angle and the time midway between those
+///     two rays as the edge (unbiased: the middle of the pass is then within half a ray step of
+///     the beacon's centre direction, and the same for both turret directions).
+///   - Encoder. Each edge angle is latched through the encoder: rounded to the nearest tick of
+///     2 pi / encoder_ticks_per_rev (halves up, in the counter-clockwise sense). The bearing is
+///     the mean of the two latched edges, measured counter-clockwise from the chassis x axis
+///     whatever the turret direction, plus N(0, angle_noise_std_deg^2), wrapped to [0, 2 pi).
+///   - Timing. A detection is reported by the Update() whose step contains the ray that ends
+///     the pass; its t_s is the mean of the two edge times (the middle of the pass), so the
+///     bearings of one revolution are not simultaneous. Detection times are increasing.
+///   - Misses. Each completed pass is dropped with miss_probability. A pass already under way
+///     at the first ray after construction or Reset() is incomplete and is dropped too.
+///   - Randomness: one std::mt19937_64 seeded by the constructor; every completed pass draws a
+///     uniform (miss) and a normal (noise) number in that order, whatever the parameters.
+///
+/// Allocation-free per step: rays are cast in fixed-size chunks through World::CastRays into
+/// buffers allocated by the constructor; the detection list keeps its capacity.
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "localization/beacon_localizer.hpp"
+#include "localization/geometry.hpp"
+#include "sensor/sensor_params.hpp"
+#include "sim/world.hpp"
+
+namespace totalsim::sensor {
+
+class BeaconSensor {
+ public:
+  /// Validates params (throws ValidationError naming the field). The noise and miss draws come
+  /// from a std::mt19937_64 seeded with seed.
+  BeaconSensor(const SensorParams& params, std::uint64_t seed);
+
+  /// Advances the sensor to time t_s (s) with the true chassis pose X_WB_true at t_s, casting
+  /// the rays swept since the previous call. The first call (and the first after Reset()) casts
+  /// only a ray falling exactly at t_s, and checks params against world.beacons() (throws
+  /// ValidationError on "height_m"). Returns the detections completed in this step, in time
+  /// order; the span is valid until the next call. Throws std::invalid_argument when t_s or the
+  /// pose is not finite or t_s is earlier than the previous call's.
+  std::span<const localization::BeaconDetection> Update(const sim::World& world, double t_s,
+                                                        const Pose2& X_WB_true);
+
+  /// Forgets the previous pose and any pass under way (e.g. after a teleport): the next Update()
+  /// starts afresh. The random stream and the counters continue.
+  void Reset();
+
+  /// Turret angle relative to the chassis x axis at time t_s, counter-clockwise, in [0, 2 pi).
+  double TurretAngleAt(double t_s) const;
+  /// The beam angle at the last Update() (rad, as TurretAngleAt); for a rendering overlay.
+  double beam_angle_rad() const { return TurretAngleAt(last_t_s_); }
+  /// World position of the turret axis, at beam height, for the chassis pose X_WB (m).
+  Eigen::Vector3d TurretPosition(const Pose2& X_WB) const;
+
+  /// Angle between consecutive rays (rad): 2 pi / rays_per_rev.
+  double ray_step_rad() const { return ray_step_rad_; }
+  /// Encoder resolution (rad): 2 pi / encoder_ticks_per_rev.
+  double encoder_step_rad() const { return kTwoPi / params_.encoder_ticks_per_rev; }
+
+  /// Rays cast since construction.
+  std::int64_t rays_cast() const { return rays_cast_; }
+  /// Completed beacon passes (reported or missed), excluding incomplete first passes.
+  std::int64_t passes_seen() const { return passes_seen_; }
+  /// Completed passes dropped by miss_probability.
+  std::int64_t passes_missed() const { return passes_missed_; }
+  /// Detections reported: passes_seen() - passes_missed().
+  std::int64_t detections_reported() const { return passes_seen_ - passes_missed_; }
+
+  const SensorParams& params() const { return params_; }
+
+ private:
+  /// Rays per World::CastRays call; the buffers hold one chunk.
+  static constexpr std::size_t kChunk = 64;
+
+  /// Time (s) at which the turret progress (turret angle times sign_, in ray steps, unwrapped)
+  /// reaches r; ray j is cast at RayTime(j), at the grid angle sign_ * j mod rays_per_rev.
+  double RayTime(double r) const { return (r - r0_) / rays_per_s_; }
+  void ProcessHit(std::int64_t j, const sim::RayHit& hit);
+  void EndPass();
+
+  SensorParams params_;
+  double sign_;          // +1 ccw, -1 cw: turret angle = sign_ * progress
+  double ray_step_rad_;  // 2 pi / rays_per_rev
+  double rays_per_s_;    // rays_per_rev * rotation_hz
+  double r0_;            // progress at t = 0, in ray steps: sign_ * psi_0 / ray_step_rad_
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::normal_distribution<double> normal_{0.0, 1.0};
+
+  bool primed_ = false;
+  double last_t_s_ = 0.0;
+  Pose2 last_X_WB_;
+  std::int64_t next_ray_ = 0;   // index of the next ray to cast
+  std::int64_t first_ray_ = 0;  // first ray cast since priming
+  bool pass_active_ = false;
+  int pass_beacon_id_ = -1;
+  std::int64_t pass_first_ray_ = 0;  // first ray hitting the beacon
+  std::int64_t pass_last_ray_ = 0;   // last ray hitting it so far
+
+  std::int64_t rays_cast_ = 0;
+  std::int64_t passes_seen_ = 0;
+  std::int64_t passes_missed_ = 0;
+
+  std::array<Eigen::Vector3d, kChunk> from_W_;
+  std::array<Eigen::Vector3d, kChunk> to_W_;
+  std::array<sim::RayHit, kChunk> hits_;
+  std::vector<localization::BeaconDetection> detections_;
+};
+
+}  // namespace totalsim::sensor

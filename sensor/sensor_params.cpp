@@ -1,0 +1,47 @@
+#include "sensor/sensor_params.hpp"
+
+#include <string>
+
+#include "localization/validation.hpp"
+
+namespace totalsim::sensor {
+
+std::string_view ToString(TurretDirection direction) {
+  return direction == TurretDirection::kCw ? "cw" : "ccw";
+}
+
+std::optional<TurretDirection> ParseTurretDirection(std::string_view text) {
+  if (text == "ccw") return TurretDirection::kCcw;
+  if (text == "cw") return TurretDirection::kCw;
+  return std::nullopt;
+}
+
+void SensorParams::Validate() const {
+  RequireInRange("rotation_hz", rotation_hz, 0.0, 1000.0, /*lo_open=*/true);
+  if (direction != TurretDirection::kCcw && direction != TurretDirection::kCw) {
+    throw ValidationError("direction", "direction: " + std::to_string(static_cast<int>(direction)) +
+                                           " is not ccw or cw");
+  }
+  RequireInRange("rays_per_rev", rays_per_rev, 8.0, 1e6);
+  RequireInRange("encoder_ticks_per_rev", encoder_ticks_per_rev, 1.0, 1e9);
+  RequireInRange("angle_noise_std_deg", angle_noise_std_deg, 0.0, 45.0);
+  RequireInRange("max_range_m", max_range_m, 0.0, 1e4, /*lo_open=*/true);
+  RequireInRange("height_m", height_m, 0.0, 100.0, /*lo_open=*/true);
+  RequireFinite("x_m", x_m);
+  RequireFinite("y_m", y_m);
+  RequireInRange("miss_probability", miss_probability, 0.0, 1.0);
+  RequireFinite("initial_angle_deg", initial_angle_deg);
+}
+
+void SensorParams::ValidateAgainst(const std::vector<sim::BeaconConfig>& beacons) const {
+  for (const sim::BeaconConfig& beacon : beacons) {
+    if (height_m >= beacon.height_m) {
+      throw ValidationError("height_m", "height_m: " + detail::FormatValue(height_m) +
+                                            " is not below the top of beacon " +
+                                            std::to_string(beacon.id) + " (" +
+                                            detail::FormatValue(beacon.height_m) + " m)");
+    }
+  }
+}
+
+}  // namespace totalsim::sensor

@@ -1,0 +1,63 @@
+#pragma once
+/// Parameters of the rotating beacon sensor: a turret on the chassis spinning at a fixed rate,
+/// a horizontal light beam, and an angular encoder latched at each beacon edge. Plain data with
+/// defaults; Validate() throws ValidationError naming the field, the value and the allowed range.
+/// SI units except where the name says otherwise (_deg, _hz). Frames: B robot base, S turret.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "sim/world_config.hpp"
+
+namespace totalsim::sensor {
+
+/// Physical spinning direction of the turret, seen from above. Whatever it is, the sensor
+/// reports bearings counter-clockwise from the robot heading (the paper's convention).
+enum class TurretDirection : std::uint8_t {
+  kCcw,  ///< counter-clockwise
+  kCw,   ///< clockwise
+};
+
+/// "ccw" or "cw" (the YAML spelling).
+std::string_view ToString(TurretDirection direction);
+/// Inverse of ToString(TurretDirection); nullopt for any other spelling.
+std::optional<TurretDirection> ParseTurretDirection(std::string_view text);
+
+struct SensorParams {
+  /// Turret rotation rate (revolutions per second); (0, 1000].
+  double rotation_hz = 10.0;
+  /// Physical spinning direction of the turret.
+  TurretDirection direction = TurretDirection::kCcw;
+  /// Angular resolution of the simulated beam: rays are cast at the turret angles
+  /// k * 2 pi / rays_per_rev relative to the chassis; [8, 1e6].
+  int rays_per_rev = 3600;
+  /// Angular encoder resolution: each edge reading is rounded to the nearest multiple of
+  /// 2 pi / encoder_ticks_per_rev (halves round up), so a bearing, the mean of two edges, is a
+  /// multiple of half a tick; [1, 1e9].
+  int encoder_ticks_per_rev = 65536;
+  /// Standard deviation of the zero-mean Gaussian noise added to each reported bearing (deg);
+  /// [0, 45].
+  double angle_noise_std_deg = 0.01;
+  /// Beam range from the turret axis (m): nothing farther is seen; (0, 1e4].
+  double max_range_m = 10.0;
+  /// Height of the beam above the ground (m); must be below every beacon's top; (0, 100].
+  double height_m = 0.25;
+  /// Turret axis position in the base frame B (m), x forward, y left; finite. Bearings are
+  /// measured from this point.
+  double x_m = 0.0;
+  double y_m = 0.0;
+  /// Probability that a completed beacon pass is not reported; [0, 1].
+  double miss_probability = 0.0;
+  /// Turret angle relative to the chassis x axis at t = 0 (deg, counter-clockwise); finite.
+  double initial_angle_deg = 0.0;
+
+  /// Throws ValidationError naming the field, its value and the allowed range.
+  void Validate() const;
+  /// Checks the mount against the scene: throws ValidationError on "height_m" when the beam
+  /// passes at or above the top of one of the beacons (it could never see that beacon).
+  void ValidateAgainst(const std::vector<sim::BeaconConfig>& beacons) const;
+};
+
+}  // namespace totalsim::sensor
