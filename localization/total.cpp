@@ -33,7 +33,7 @@ bool Coincident(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - b).cwiseAbs().maxCoeff() <= tol;
 }
 
-double HeadingFor(HeadingEstimator estimator, const detail::BeaconFrame& f, double x, double y,
+[[gnu::always_inline]] inline double HeadingFor(HeadingEstimator estimator, const detail::BeaconFrame& f, double x, double y,
                   double phi1, const BearingTrig& t) {
   switch (estimator) {
     case HeadingEstimator::kFirstBeacon:
@@ -121,15 +121,23 @@ TotalSolver::TotalSolver(const BeaconTriplet& p_WBi, const TotalOptions& options
   f.y3m1 = f.y3 - f.y1;
   f.dot13 = f.x1 * f.x3 + f.y1 * f.y3;
   f.cross13 = f.x1 * f.y3 - f.x3 * f.y1;
+  f.ax1 = std::abs(f.x1), f.ay1 = std::abs(f.y1), f.ax3 = std::abs(f.x3), f.ay3 = std::abs(f.y3);
+  f.ax1p3 = std::abs(f.x1p3), f.ay1p3 = std::abs(f.y1p3);
+  f.ax3m1 = std::abs(f.x3m1), f.ay3m1 = std::abs(f.y3m1);
   f.collinear = std::abs(f.cross13) <=
                 detail::kCollinearTol * (std::abs(f.x1 * f.y3) + std::abs(f.x3 * f.y1));
   beacons_valid_ = true;
 }
 
-TriangulationResult TotalSolver::Solve(const BearingTriplet& phi) const {
-  if (!beacons_valid_) return InvalidResult();
+namespace {
+
+/// The body of TotalSolver::Solve, compiled twice: for x86-64-v3 (AVX2, FMA, BMI2: the
+/// three-operand encodings cut the instruction count of the polynomials by a quarter) and for
+/// the baseline target, chosen once at load time, so that one binary stays portable.
+[[gnu::target_clones("arch=x86-64-v3", "default")]] TriangulationResult SolveOne(
+    const detail::BeaconFrame& frame, const TotalOptions& options, const BearingTriplet& phi) {
   // A clockwise sensor measures -phi (paper III-B: the sign of every cot changes).
-  const double sign = options_.rotation == SensorRotation::kClockwise ? -1.0 : 1.0;
+  const double sign = options.rotation == SensorRotation::kClockwise ? -1.0 : 1.0;
   double p1 = sign * phi[0], p2 = sign * phi[1], p3 = sign * phi[2];
   if (!(std::isfinite(p1) && std::isfinite(p2) && std::isfinite(p3))) return InvalidResult();
   // The rounding the bearings carry, from their magnitudes as given (before any reduction).
@@ -143,11 +151,11 @@ TriangulationResult TotalSolver::Solve(const BearingTriplet& phi) const {
     p2 = std::remainder(p2, kTwoPi);
     p3 = std::remainder(p3, kTwoPi);
   }
-  const detail::BeaconFrame& f = frame_;
+  const detail::BeaconFrame& f = frame;
   const BearingTrig t = detail::ComputeTrig(p1, p2, p3);
 
   LaneResult lane{};
-  if (options_.singularity == SingularityStrategy::kExactLimit) {
+  if (options.singularity == SingularityStrategy::kExactLimit) {
     const bool on12 = std::abs(t.s12) <= tau;
     const bool on23 = std::abs(t.s23) <= tau;
     const bool on31 = std::abs(t.s13) <= tau;
@@ -170,23 +178,23 @@ TriangulationResult TotalSolver::Solve(const BearingTriplet& phi) const {
       lane = detail::Algorithm1(f, t, kInf);
     }
   } else {
-    const double clamp = options_.cot_clamp;
+    const double clamp = options.cot_clamp;
     auto saturated = [&](double s, double c) {
       return std::abs(s) <= tau || std::abs(s) * clamp <= std::abs(c);
     };
-    // Collinear beacons and every cot clamped: the robot is on (within the clamp angle of)
-    // their line, where no position is defined.
-    if (f.collinear && saturated(t.s12, t.c12) && saturated(t.s23, t.c23) &&
-        saturated(t.s13, t.c13)) {
-      return DegenerateResult();
-    }
+    // Two cots clamped: the robot is within the clamp angle of two beacon lines, i.e. at a
+    // beacon or on the line of collinear beacons, where no position is defined. Algorithm 1
+    // would return a point ~cot_clamp spreads away with a tiny 1/|D| (false confidence).
+    const int clamped = int{saturated(t.s12, t.c12)} + int{saturated(t.s23, t.c23)} +
+                        int{saturated(t.s13, t.c13)};
+    if (clamped >= 2) return DegenerateResult();
     lane = detail::Algorithm1(f, t, clamp);
   }
   if (lane.code != detail::kCodeOk) return DegenerateResult();
 
   TriangulationResult result;
   result.p_WB = {f.b2x + f.scale * lane.x, f.b2y + f.scale * lane.y};
-  result.theta_WB = HeadingFor(options_.heading, f, lane.x, lane.y, p1, t);
+  result.theta_WB = HeadingFor(options.heading, f, lane.x, lane.y, p1, t);
   result.inv_abs_d = lane.inv_abs_d;
   // Safety net for extreme beacon scales: never a non-finite number with status ok.
   if (!(result.p_WB.allFinite() && std::isfinite(result.theta_WB) &&
@@ -195,6 +203,13 @@ TriangulationResult TotalSolver::Solve(const BearingTriplet& phi) const {
   }
   result.status = TriangulationStatus::kOk;
   return result;
+}
+
+}  // namespace
+
+TriangulationResult TotalSolver::Solve(const BearingTriplet& phi) const {
+  if (!beacons_valid_) return InvalidResult();
+  return SolveOne(frame_, options_, phi);
 }
 
 TriangulationResult Triangulate(const BeaconTriplet& p_WBi, const BearingTriplet& phi,

@@ -49,10 +49,10 @@ template <HeadingMode kMode>
   // Gates as doubles rather than bools: every test below is one comparison feeding one select
   // of doubles, so the loop has a single element width (bool logic brought in byte vectors and
   // defeated the vectorizer). tau * line_gate < 0 disables the beacon-line test under the clamp;
-  // a collinear gate of -inf disables the collinear test.
+  // a clamp gate of 0 disables the clamped-cot count under the exact limit.
   const double line_gate = params.exact_limit ? 1.0 : -1.0;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double collinear_gate = (!params.exact_limit && f.collinear) ? 0.0 : -kInf;
+  const double clamp_gate = params.exact_limit ? 0.0 : 1.0;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   constexpr double kHalfRange = 0.5 * detail::kMaxSinCosArg;
   constexpr double kSpecial = detail::kCodeSpecial;
@@ -80,12 +80,14 @@ template <HeadingMode kMode>
     code = as12 <= tau_line ? kSpecial : code;
     code = as23 <= tau_line ? kSpecial : code;
     code = as13 <= tau_line ? kSpecial : code;
-    // Clamp with collinear beacons: every cot saturated (see Solve).
+    // Clamp: two or more cots saturated, Solve calls it degenerate (at a beacon, or on the
+    // line of collinear beacons).
     const double m12 = detail::Max(tau, detail::Abs(t.c12) * inv_clamp);
     const double m23 = detail::Max(tau, detail::Abs(t.c23) * inv_clamp);
     const double m13 = detail::Max(tau, detail::Abs(t.c13) * inv_clamp);
-    const double excess = detail::Max(detail::Max(as12 - m12, as23 - m23), as13 - m13);
-    code = excess <= collinear_gate ? kSpecial : code;
+    const double clamped =
+        (as12 <= m12 ? 1.0 : 0.0) + (as23 <= m23 ? 1.0 : 0.0) + (as13 <= m13 ? 1.0 : 0.0);
+    code = clamped * clamp_gate >= 2.0 ? kSpecial : code;
     // A non-finite result with status ok goes to Solve's safety net.
     const double sum = ((x + y) + theta) + lane.inv_abs_d;
     code = (code == detail::kCodeOk && !detail::IsFinite(sum)) ? kSpecial : code;

@@ -16,6 +16,8 @@ struct BeaconFrame {
   double x3m1 = 0, y3m1 = 0;  ///< x3' - x1', y3' - y1'
   double dot13 = 0;           ///< x1' x3' + y1' y3' (first term of k31', step 4)
   double cross13 = 0;         ///< x1' y3' - x3' y1' (factor of T31 in k31', step 4)
+  /// Absolute values of the terms above, for the rounding bound of D (|a b| = |a| |b| exactly).
+  double ax1 = 0, ay1 = 0, ax3 = 0, ay3 = 0, ax1p3 = 0, ay1p3 = 0, ax3m1 = 0, ay3m1 = 0;
   bool collinear = false;     ///< B1, B2, B3 on one line (to rounding)
 };
 

@@ -71,13 +71,15 @@ struct BearingTrig {
 /// The threshold of kLineTol for this bearing triplet. A sum rather than a maximum: no select,
 /// so nothing for GCC to turn into a conditional multiplication in the batch loop.
 [[gnu::always_inline]] inline double LineThreshold(double phi1, double phi2, double phi3) {
-  const double a1 = phi1 < 0 ? -phi1 : phi1;
-  const double a2 = phi2 < 0 ? -phi2 : phi2;
-  const double a3 = phi3 < 0 ? -phi3 : phi3;
+  const double a1 = __builtin_fabs(phi1);
+  const double a2 = __builtin_fabs(phi2);
+  const double a3 = __builtin_fabs(phi3);
   return kLineTol * (((a1 + a2) + a3) + kPiDdHi);
 }
 
-[[gnu::always_inline]] inline double Abs(double v) { return v < 0 ? -v : v; }
+/// |v| as one sign-bit mask (andpd), scalar or vector; `v < 0 ? -v : v` compiled to a compare
+/// and a blend, 82 of the ~570 instructions of a scalar solve.
+[[gnu::always_inline]] inline double Abs(double v) { return __builtin_fabs(v); }
 [[gnu::always_inline]] inline double Max(double a, double b) { return a > b ? a : b; }
 
 [[gnu::always_inline]] inline double Clamp(double v, double bound) {
@@ -89,10 +91,12 @@ struct BearingTrig {
 /// cot_clamp finite, every cot is clamped to +/-cot_clamp (paper III-E, first strategy).
 [[gnu::always_inline]] inline LaneResult Algorithm1(const BeaconFrame& f, const BearingTrig& t,
                                                     double cot_clamp) {
-  // Step 2: T12, T23, and T31 from eq. (14).
+  // Step 2: T12, T23, and T31 = cot(phi_31) = cot(-phi_13). By eq. (14) T31 = (1 - T12 T23) /
+  // (T12 + T23); taking it from the sine and cosine of phi_13 (already known from the addition
+  // formulas) is the same number without a division that waits for the other two.
   const double t12 = Clamp(t.c12 / t.s12, cot_clamp);
   const double t23 = Clamp(t.c23 / t.s23, cot_clamp);
-  const double t31 = Clamp((1.0 - t12 * t23) / (t12 + t23), cot_clamp);
+  const double t31 = Clamp(t.c13 / -t.s13, cot_clamp);
   // Step 3: modified circle centres.
   const double x12 = f.x1 + t12 * f.y1;
   const double y12 = f.y1 - t12 * f.x1;
@@ -112,30 +116,32 @@ struct BearingTrig {
   const double d = y23 - y31;
   const double e = x31 - x12;
   const double g = y31 - y12;
-  const double t23_excess = Abs(t23) - Max(Abs(t12), Abs(t31));
+  const double t23_excess = Abs(t23) - Max(Abs(t12), Abs(t31));  // CSE'd with at12.. below
   // D = ux vy - uy vx with (u, v) = (P - Q, Q - S), or (S - P, P - Q) when |T23| is the largest.
   const double ux = t23_excess > 0 ? e : a;
   const double uy = t23_excess > 0 ? g : b;
   const double vx = t23_excess > 0 ? a : c;
   const double vy = t23_excess > 0 ? b : d;
   const double dd = ux * vy - uy * vx;
-  const double abs_d = dd < 0 ? -dd : dd;
+  const double abs_d = Abs(dd);
   // Magnitudes of the terms forming a, b, c, d, e, g: the scale of their rounding errors.
-  const double mx12 = Abs(f.x1) + Abs(t12 * f.y1);
-  const double my12 = Abs(f.y1) + Abs(t12 * f.x1);
-  const double mx23 = Abs(f.x3) + Abs(t23 * f.y3);
-  const double my23 = Abs(f.y3) + Abs(t23 * f.x3);
-  const double mx31 = Abs(f.x1p3) + Abs(t31 * f.y3m1);
-  const double my31 = Abs(f.y1p3) + Abs(t31 * f.x3m1);
+  const double at12 = Abs(t12), at23 = Abs(t23), at31 = Abs(t31);
+  const double mx12 = f.ax1 + at12 * f.ay1;
+  const double my12 = f.ay1 + at12 * f.ax1;
+  const double mx23 = f.ax3 + at23 * f.ay3;
+  const double my23 = f.ay3 + at23 * f.ax3;
+  const double mx31 = f.ax1p3 + at31 * f.ay3m1;
+  const double my31 = f.ay1p3 + at31 * f.ax3m1;
   const double mux = t23_excess > 0 ? mx31 + mx12 : mx12 + mx23;
   const double muy = t23_excess > 0 ? my31 + my12 : my12 + my23;
   const double mvx = t23_excess > 0 ? mx12 + mx23 : mx23 + mx31;
   const double mvy = t23_excess > 0 ? my12 + my23 : my23 + my31;
   const double err = mux * Abs(vy) + mvy * Abs(ux) + muy * Abs(vx) + mvx * Abs(uy);
-  // Step 6.
-  const double q = k31 / dd;
+  // Step 6, with one division for both the position and 1/|D|.
+  const double inv_d = 1.0 / dd;
+  const double q = k31 * inv_d;
   const double code = abs_d > kDegenerateTol * err ? kCodeOk : kCodeDegenerate;
-  return {q * b, -q * a, f.inv_scale2 / abs_d, code};
+  return {q * b, -q * a, f.inv_scale2 * Abs(inv_d), code};
 }
 
 /// Algorithm 2: the exact limit when phi_ij is 0 or pi, for (i, j, k) a cyclic order of the

@@ -102,8 +102,8 @@ struct SinCosResult {
 /// with multiples of max (exact: the multipliers are small dyadic numbers), so that the only
 /// division is u = (min - c max) / (max + c min).
 [[gnu::always_inline]] inline double Atan2(double y, double x) {
-  const double ax = x < 0.0 ? -x : x;
-  const double ay = y < 0.0 ? -y : y;
+  const double ax = __builtin_fabs(x);
+  const double ay = __builtin_fabs(y);
   const bool swap = ay > ax;
   const double num = swap ? ax : ay;
   const double max = swap ? ay : ax;

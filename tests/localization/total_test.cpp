@@ -432,6 +432,20 @@ TEST_F(TotalSolverTest, CollinearBeaconsWithTheRobotOnTheirLineAreDegenerate) {
   }
 }
 
+TEST_F(TotalSolverTest, TwoBeaconLinesAtOnceAreDegenerateWithBothStrategies) {
+  // Three equal bearings: every bearing difference is 0, as for a robot standing on a beacon.
+  // The clamp would otherwise return a point ~cot_clamp spreads away with a tiny 1/|D|.
+  const BeaconTriplet paper = {Eigen::Vector2d(0, 1), Eigen::Vector2d(-0.866, -0.5),
+                               Eigen::Vector2d(0.866, -0.5)};
+  for (SingularityStrategy s : kStrategies) {
+    for (const double phi : {0.0, 0.7, -2.5}) {
+      const TriangulationResult r = TotalSolver(paper, Options(s)).Solve({phi, phi, phi});
+      EXPECT_EQ(r.status, TriangulationStatus::kDegenerate) << "phi " << phi;
+      EXPECT_TRUE(WellFormed(r));
+    }
+  }
+}
+
 TEST_F(TotalSolverTest, MultiplesOfTwoPiChangeNothing) {
   for (int trial = 0; trial < 20; ++trial) {
     const BeaconTriplet b = RandomBeacons(rng_);
