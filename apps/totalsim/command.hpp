@@ -22,5 +22,6 @@ struct Command {
 
 Command AddTriangulateCommand(CLI::App& root);
 Command AddRunCommand(CLI::App& root);
+Command AddErrormapCommand(CLI::App& root);
 
 }  // namespace totalsim::app

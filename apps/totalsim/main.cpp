@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands;
   commands.push_back(AddTriangulateCommand(root));
   commands.push_back(AddRunCommand(root));
+  commands.push_back(AddErrormapCommand(root));
 
   try {
     root.parse(argc, argv);

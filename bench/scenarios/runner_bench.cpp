@@ -1,0 +1,70 @@
+// Real-time factor of the default scenario: a 60 s run of scenarios/square_loop.yaml at a
+// 1 kHz physics step, one thread, no rendering. Goal: >= 100x real time.
+//
+//   build/h4/bench/scenarios/bench_scenarios
+//
+// Counters: rtf = simulated seconds per wall-clock second, steps_per_s = physics steps per
+// wall-clock second (each step includes the control tick, encoders, odometry and metrics).
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "scenarios/runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+
+namespace {
+
+using totalsim::scenarios::LoadScenarioFile;
+using totalsim::scenarios::RunOptions;
+using totalsim::scenarios::RunScenario;
+using totalsim::scenarios::RunSummary;
+using totalsim::scenarios::Scenario;
+
+Scenario DefaultScenario() {
+  return LoadScenarioFile(std::filesystem::path(TOTALSIM_SOURCE_DIR) /
+                          "scenarios/square_loop.yaml");
+}
+
+void Report(benchmark::State& state, double sim_s, double steps) {
+  state.counters["rtf"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+}
+
+/// The run as `totalsim run` does it, without the files.
+void BM_SquareLoop60s(benchmark::State& state) {
+  const Scenario scenario = DefaultScenario();
+  double sim_s = 0.0;
+  double steps = 0.0;
+  for (auto _ : state) {
+    const RunSummary summary = RunScenario(scenario);
+    benchmark::DoNotOptimize(summary.final_state_hash);
+    sim_s += summary.sim_time_s;
+    steps += static_cast<double>(summary.steps);
+  }
+  Report(state, sim_s, steps);
+}
+BENCHMARK(BM_SquareLoop60s)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+/// The same run writing the run directory (trajectory.csv, three TUM files, summary.json).
+void BM_SquareLoop60sWithOutput(benchmark::State& state) {
+  const Scenario scenario = DefaultScenario();
+  RunOptions options;
+  options.out_dir =
+      std::filesystem::temp_directory_path() / ("totalsim_bench_" + std::to_string(::getpid()));
+  double sim_s = 0.0;
+  double steps = 0.0;
+  for (auto _ : state) {
+    const RunSummary summary = RunScenario(scenario, options);
+    sim_s += summary.sim_time_s;
+    steps += static_cast<double>(summary.steps);
+  }
+  std::filesystem::remove_all(*options.out_dir);
+  Report(state, sim_s, steps);
+}
+BENCHMARK(BM_SquareLoop60sWithOutput)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,133 @@
+#pragma once
+/// The scenario runner: builds the world and the robot of a Scenario, runs the fixed-step loop
+/// for duration_s, samples the trajectory, scores it against the expect: criteria and, if
+/// asked, writes the run directory. The same function serves `totalsim run`, the tests, the
+/// benchmark and later sweeps.
+///
+/// The loop, per physics step k (t = k * step_s):
+///   1. control tick at the physics rate: the waypoint follower gets the pose named by
+///      controller.feedback (truth, odometry or estimate) and commands (v, omega);
+///   2. robot step: the command is applied, the world advances one step, the encoders are read
+///      and the odometry is updated;
+///   3. the estimate is set to the odometry, then every observer's OnStep runs (a localizer
+///      observer replaces the estimate there);
+///   4. on a sample step (every 1 / output.sample_hz, starting with t = 0): the metrics take the
+///      sample and a row is written.
+/// Sensors, localizers and renderers plug in as RunObserver objects; the loop does not change.
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "localization/geometry.hpp"
+#include "robot/diff_drive_kinematics.hpp"
+#include "robot/robot.hpp"
+#include "robot/waypoint_follower.hpp"
+#include "scenarios/scenario.hpp"
+#include "sim/world.hpp"
+
+namespace totalsim::scenarios {
+
+/// Errors of one pose track (estimate or odometry) against the truth, over the samples of the
+/// run (the rows of trajectory.csv). Headings in degrees, wrapped differences.
+struct TrackErrors {
+  double position_rmse_m = 0.0;
+  double position_max_m = 0.0;
+  double heading_rmse_deg = 0.0;
+  double heading_max_deg = 0.0;
+  double final_position_error_m = 0.0;   ///< at the last sample
+  double final_heading_error_deg = 0.0;  ///< at the last sample
+};
+
+/// What one run produced: the figures of summary.json.
+struct RunSummary {
+  std::string scenario;       ///< Scenario::name
+  std::string scenario_file;  ///< as given in RunOptions; may be empty
+  std::uint64_t seed = 0;
+  std::string feedback;         ///< truth, odometry or estimate
+  std::string estimate_source;  ///< what produced the estimate ("odometry" until a localizer)
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;             ///< of the stepping loop (s), without setup
+  double real_time_factor = 0.0;        ///< sim_time_s / wall_time_s
+  std::int64_t steps = 0;               ///< physics steps
+  std::int64_t samples = 0;             ///< trajectory rows
+  TrackErrors estimate;                 ///< the estimate against the truth
+  TrackErrors odometry;                 ///< the odometry against the truth
+  double final_waypoint_error_m = 0.0;  ///< true distance to the last waypoint at the end (m)
+  std::int64_t waypoints_reached = 0;   ///< waypoints reached, counting repeats of a loop
+  std::int64_t waypoint_count = 0;
+  double distance_travelled_m = 0.0;                ///< path length rolled, from the odometry (m)
+  std::uint64_t final_state_hash = 0;               ///< sim::World::StateHash() at the end
+  bool pass = true;                                 ///< every expect: criterion held
+  std::vector<std::string> failures;                ///< one line per unmet criterion
+  nlohmann::json extra = nlohmann::json::object();  ///< observers' additions to summary.json
+
+  /// The summary.json object (every field above, extra merged in at the top level).
+  nlohmann::json ToJson() const;
+};
+
+/// The live state of a run, shared with the observers.
+struct RunState {
+  RunState(const Scenario& scenario_in, sim::World& world_in, robot::Robot& robot_in,
+           const robot::WaypointFollower& follower_in)
+      : scenario(scenario_in), world(world_in), robot(robot_in), follower(follower_in) {}
+
+  const Scenario& scenario;
+  sim::World& world;
+  robot::Robot& robot;
+  const robot::WaypointFollower& follower;
+  std::int64_t step = 0;  ///< physics steps done
+  double t_s = 0.0;       ///< simulated time (s)
+  Pose2 X_WB_true;        ///< true pose of the base
+  Pose2 X_WB_odom;        ///< odometry (its frame O coincides with W at the start)
+  Pose2 X_WB_est;         ///< the estimate; the odometry unless an observer replaces it
+  std::string estimate_source = "odometry";  ///< set by whoever replaces the estimate
+  robot::Twist command;                      ///< the controller's last command
+};
+
+/// A plug-in of the run loop (sensor, localizer, renderer, probes in tests). Every hook has an
+/// empty default; the runner calls them in the order the observers were given.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  /// Once, after the world and robot are built, before the first step (t = 0).
+  virtual void OnStart(RunState&) {}
+  /// After every physics step and odometry update. May replace state.X_WB_est.
+  virtual void OnStep(RunState&) {}
+  /// Names of extra trajectory.csv columns, appended after the standard ones.
+  virtual std::vector<std::string> ExtraColumns() const { return {}; }
+  /// On every sample: append one value per ExtraColumns() entry to values.
+  virtual void OnSample(const RunState&, std::vector<double>& /*values*/) {}
+  /// Once at the end, before summary.json is written; may add to summary.extra.
+  virtual void OnFinish(const RunState&, RunSummary&) {}
+};
+
+/// How to run.
+struct RunOptions {
+  /// Where to write the run directory; nothing is written when absent.
+  std::optional<std::filesystem::path> out_dir;
+  /// Shown in the summary; the runner does not read it.
+  std::string scenario_file;
+  /// Draw a progress bar on stderr (the CLI enables it when stderr is a terminal).
+  bool progress = false;
+  /// Plug-ins, called in this order; not owned, must outlive the call.
+  std::vector<RunObserver*> observers;
+};
+
+/// Runs the scenario. Throws ValidationError on an invalid scenario and OutputError (before
+/// the first step) when out_dir cannot be created or written. With out_dir, every file is
+/// written under a temporary name and renamed into place at the end; on an exception nothing
+/// is left behind.
+RunSummary RunScenario(const Scenario& scenario, const RunOptions& options = {});
+
+/// Number of physics steps of a run: duration_s / step_s, rounded to the nearest integer.
+std::int64_t StepCount(const Scenario& scenario);
+
+/// Number of trajectory rows of a run: one at t = 0, then one every 1 / sample_hz, i.e.
+/// floor(duration_s * sample_hz) + 1 when the sample period is a multiple of the step.
+std::int64_t SampleCount(const Scenario& scenario);
+
+}  // namespace totalsim::scenarios

@@ -1,0 +1,671 @@
+#include "scenarios/scenario_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
+#include <utility>
+
+#include "localization/validation.hpp"
+
+namespace totalsim::scenarios {
+namespace {
+
+std::string Join(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+
+std::string Indexed(const std::string& parent, std::size_t i) {
+  return parent + "[" + std::to_string(i) + "]";
+}
+
+/// One step of a key path: a map key, or an index into a list.
+struct Segment {
+  std::string key;
+  std::optional<std::size_t> index;
+};
+
+/// Parses "a.b[2].c" into segments; nullopt when malformed.
+std::optional<std::vector<Segment>> ParsePath(std::string_view path) {
+  std::vector<Segment> segments;
+  std::size_t i = 0;
+  const auto is_name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string_view::npos || close == i + 1 || segments.empty())
+        return std::nullopt;
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(path.data() + i + 1, path.data() + close, index);
+      if (ec != std::errc() || end != path.data() + close) return std::nullopt;
+      segments.push_back({"", index});
+      i = close + 1;
+      continue;
+    }
+    if (path[i] == '.') {
+      if (segments.empty() || i + 1 == path.size()) return std::nullopt;
+      ++i;
+    } else if (!segments.empty()) {
+      return std::nullopt;  // a key must follow '.' (or start the path)
+    }
+    const std::size_t start = i;
+    while (i < path.size() && is_name_char(path[i])) ++i;
+    if (i == start) return std::nullopt;
+    segments.push_back({std::string(path.substr(start, i - start)), std::nullopt});
+  }
+  if (segments.empty()) return std::nullopt;
+  return segments;
+}
+
+/// The parent of a key path: "a.b[2]" -> "a.b", "a.b" -> "a", "a" -> "".
+std::string ParentPath(const std::string& path) {
+  const std::size_t cut = path.find_last_of(".[");
+  return cut == std::string::npos ? std::string() : path.substr(0, cut);
+}
+
+std::string Describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Null:
+      return "no value";
+    case YAML::NodeType::Undefined:
+      break;
+  }
+  return "nothing";
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Where a key came from, and how to build a message that points there.
+class Context {
+ public:
+  Context(std::string source, const std::vector<Override>& overrides)
+      : source_(std::move(source)), overrides_(overrides) {}
+
+  /// Walks the tree once: remembers the mark of every key and list item, and rejects
+  /// duplicate and non-scalar keys.
+  void RecordMarks(const YAML::Node& node, const std::string& path) {
+    if (node.IsMap()) {
+      std::unordered_map<std::string, int> first_line;
+      for (const auto& item : node) {
+        const YAML::Node& key = item.first;
+        const int line = key.Mark().line + 1;
+        if (!key.IsScalar()) {
+          throw ScenarioError(path, At(line) + ": " + (path.empty() ? "" : path + ": ") +
+                                        "keys must be plain names, got " + Describe(key));
+        }
+        const std::string child = Join(path, key.Scalar());
+        const auto [it, inserted] = first_line.emplace(key.Scalar(), line);
+        if (!inserted) {
+          throw ScenarioError(child, At(line) + ": " + child +
+                                         ": duplicate key (first given at line " +
+                                         std::to_string(it->second) + ")");
+        }
+        marks_.emplace(child, key.Mark());
+        RecordMarks(item.second, child);
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        const std::string child = Indexed(path, i);
+        marks_.emplace(child, node[i].Mark());
+        RecordMarks(node[i], child);
+      }
+    }
+  }
+
+  /// "FILE:LINE" of the key at path (or its nearest ancestor in the file), or
+  /// "FILE (--set k=v)" when an override wrote that part of the tree.
+  std::string Where(const std::string& path) const {
+    std::string in_file = source_;
+    bool in_marks = false;
+    for (std::string p = path; !p.empty(); p = ParentPath(p)) {
+      const auto found = marks_.find(p);
+      if (found != marks_.end() && found->second.line >= 0) {
+        in_file = At(found->second.line + 1);
+        in_marks = p == path;
+        break;
+      }
+    }
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+      const std::string set = "--set " + it->path + "=" + it->value;
+      if (IsUnder(path, it->path)) return source_ + " (" + set + ")";
+      if (IsUnder(it->path, path))
+        return in_marks ? in_file + " (after " + set + ")" : source_ + " (" + set + ")";
+    }
+    return in_file;
+  }
+
+  /// Location of an override that could not be applied.
+  [[noreturn]] void FailOverride(const Override& o, const std::string& path,
+                                 const std::string& detail) const {
+    throw ScenarioError(path, source_ + " (--set " + o.path + "=" + o.value +
+                                  "): " + (path.empty() ? "" : path + ": ") + detail);
+  }
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& detail) const {
+    throw ScenarioError(path, Where(path) + ": " + (path.empty() ? "" : path + ": ") + detail);
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  /// True when path is ancestor_or_self or lies below it.
+  static bool IsUnder(const std::string& path, const std::string& ancestor) {
+    return path.size() >= ancestor.size() && path.compare(0, ancestor.size(), ancestor) == 0 &&
+           (path.size() == ancestor.size() || path[ancestor.size()] == '.' ||
+            path[ancestor.size()] == '[');
+  }
+  std::string At(int line) const { return source_ + ":" + std::to_string(line); }
+
+  std::string source_;
+  std::vector<Override> overrides_;
+  std::unordered_map<std::string, YAML::Mark> marks_;
+};
+
+double ReadDouble(const Context& ctx, const YAML::Node& node, const std::string& path) {
+  double value = 0.0;
+  if (!YAML::convert<double>::decode(node, value)) {
+    ctx.Fail(path, "expected a number, got " + Describe(node));
+  }
+  return value;
+}
+
+int ReadInt(const Context& ctx, const YAML::Node& node, const std::string& path) {
+  int value = 0;
+  if (YAML::convert<int>::decode(node, value)) return value;
+  // Also accept integral numbers written as decimals or exponents ("1e6", "2048.0").
+  double real = 0.0;
+  if (YAML::convert<double>::decode(node, real) && std::isfinite(real) &&
+      real == std::floor(real) && std::abs(real) <= std::numeric_limits<int>::max()) {
+    return static_cast<int>(real);
+  }
+  ctx.Fail(path, "expected an integer, got " + Describe(node));
+}
+
+std::uint64_t ReadUint64(const Context& ctx, const YAML::Node& node, const std::string& path) {
+  std::uint64_t value = 0;
+  if (!YAML::convert<std::uint64_t>::decode(node, value)) {
+    ctx.Fail(path, "expected an integer in [0, 18446744073709551615], got " + Describe(node));
+  }
+  return value;
+}
+
+bool ReadBool(const Context& ctx, const YAML::Node& node, const std::string& path) {
+  bool value = false;
+  if (!YAML::convert<bool>::decode(node, value)) {
+    ctx.Fail(path, "expected true or false, got " + Describe(node));
+  }
+  return value;
+}
+
+std::string ReadString(const Context& ctx, const YAML::Node& node, const std::string& path) {
+  if (!node.IsScalar()) ctx.Fail(path, "expected a string, got " + Describe(node));
+  return node.Scalar();
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> ReadVector(const Context& ctx, const YAML::Node& node,
+                                       const std::string& path) {
+  if (!node.IsSequence() || node.size() != static_cast<std::size_t>(N)) {
+    ctx.Fail(path,
+             "expected a list of " + std::to_string(N) + " numbers, got " +
+                 (node.IsSequence() ? "a list of " + std::to_string(node.size()) : Describe(node)));
+  }
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = ReadDouble(ctx, node[i], Indexed(path, i));
+  return v;
+}
+
+template <typename E>
+E ReadEnum(const Context& ctx, const YAML::Node& node, const std::string& path,
+           std::initializer_list<std::pair<const char*, E>> names) {
+  std::string allowed;
+  for (const auto& [name, value] : names) {
+    if (node.IsScalar() && node.Scalar() == name) return value;
+    allowed += (allowed.empty() ? "" : ", ") + std::string(name);
+  }
+  ctx.Fail(path, Describe(node) + " is not one of " + allowed);
+}
+
+/// A YAML map being read: checks up front that it holds only the allowed keys, then hands
+/// out its values by key. A missing optional key leaves the struct default in place.
+class MapIn {
+ public:
+  MapIn(const Context& ctx, const YAML::Node& node, std::string path,
+        std::vector<std::string> allowed)
+      : ctx_(ctx), node_(node), path_(std::move(path)), allowed_(std::move(allowed)) {
+    if (node_.IsNull()) return;  // "section:" with nothing under it: all defaults
+    if (!node_.IsMap()) ctx_.Fail(path_, "expected a map of keys, got " + Describe(node_));
+    for (const auto& item : node_) {
+      const std::string& key = item.first.Scalar();
+      if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) UnknownKey(key);
+    }
+  }
+
+  const Context& ctx() const { return ctx_; }
+  std::string PathOf(std::string_view key) const { return Join(path_, key); }
+
+  /// The value under key, or nullopt when the key is absent.
+  std::optional<YAML::Node> Get(const std::string& key) const {
+    if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
+      throw std::logic_error("scenario loader: key '" + key + "' read but not declared");
+    }
+    if (!node_.IsMap()) return std::nullopt;
+    const YAML::Node child = node_[key];
+    if (!child.IsDefined()) return std::nullopt;
+    return child;
+  }
+
+  /// The value under key; a clear error when it is absent.
+  YAML::Node Require(const std::string& key) const {
+    if (auto child = Get(key)) return *child;
+    ctx_.Fail(PathOf(key), "required key is missing");
+  }
+
+  void Number(const std::string& key, double& out) const {
+    if (auto n = Get(key)) out = ReadDouble(ctx_, *n, PathOf(key));
+  }
+  void OptionalNumber(const std::string& key, std::optional<double>& out) const {
+    if (auto n = Get(key)) out = ReadDouble(ctx_, *n, PathOf(key));
+  }
+  /// Reads a `_deg` key into a field in radians.
+  void AngleDeg(const std::string& key, double& out_rad) const {
+    if (auto n = Get(key)) out_rad = DegToRad(ReadDouble(ctx_, *n, PathOf(key)));
+  }
+  void Integer(const std::string& key, int& out) const {
+    if (auto n = Get(key)) out = ReadInt(ctx_, *n, PathOf(key));
+  }
+  void Bool(const std::string& key, bool& out) const {
+    if (auto n = Get(key)) out = ReadBool(ctx_, *n, PathOf(key));
+  }
+  template <int N>
+  void Vector(const std::string& key, Eigen::Matrix<double, N, 1>& out) const {
+    if (auto n = Get(key)) out = ReadVector<N>(ctx_, *n, PathOf(key));
+  }
+
+ private:
+  [[noreturn]] void UnknownKey(const std::string& key) const {
+    std::string best;
+    std::size_t best_distance = 3;  // suggest only close spellings
+    std::string listed;
+    for (const std::string& a : allowed_) {
+      listed += (listed.empty() ? "" : ", ") + a;
+      const std::size_t d = EditDistance(key, a);
+      if (d < best_distance) {
+        best_distance = d;
+        best = a;
+      }
+    }
+    ctx_.Fail(PathOf(key), "unknown key" + (best.empty() ? "" : " (did you mean " + best + "?)") +
+                               "; allowed here: " + listed);
+  }
+
+  const Context& ctx_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::string> allowed_;
+};
+
+YAML::Node RequireList(const Context& ctx, const YAML::Node& node, const std::string& path) {
+  if (!node.IsSequence()) ctx.Fail(path, "expected a list, got " + Describe(node));
+  return node;
+}
+
+void LoadPhysics(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path, {"step_s", "gravity_m_s2", "solver_iterations"});
+  in.Number("step_s", s.physics.step_s);
+  in.Number("gravity_m_s2", s.physics.gravity_m_s2);
+  in.Integer("solver_iterations", s.physics.solver_iterations);
+}
+
+sim::ObstacleConfig LoadObstacle(const Context& ctx, const YAML::Node& node,
+                                 const std::string& path) {
+  using Type = sim::ObstacleConfig::Type;
+  if (!node.IsMap()) ctx.Fail(path, "expected a map of keys, got " + Describe(node));
+  if (!node["type"].IsDefined())
+    ctx.Fail(Join(path, "type"), "required key is missing (cylinder or box)");
+  sim::ObstacleConfig o;
+  o.type = ReadEnum<Type>(ctx, node["type"], Join(path, "type"),
+                          {{"cylinder", Type::kCylinder}, {"box", Type::kBox}});
+  // Each type takes only the keys that mean something for it.
+  const MapIn in =
+      o.type == Type::kCylinder
+          ? MapIn(ctx, node, path, {"type", "position", "radius_m", "height_m"})
+          : MapIn(ctx, node, path, {"type", "position", "size_m", "height_m", "yaw_deg"});
+  o.p_W = ReadVector<2>(ctx, in.Require("position"), in.PathOf("position"));
+  in.Number("height_m", o.height_m);
+  if (o.type == Type::kCylinder) {
+    in.Number("radius_m", o.radius_m);
+  } else {
+    in.Vector<2>("size_m", o.size_m);
+    in.AngleDeg("yaw_deg", o.yaw_rad);
+  }
+  return o;
+}
+
+void LoadArena(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path, {"size_m", "wall_height_m", "wall_thickness_m", "obstacles"});
+  in.Vector<2>("size_m", s.arena.size_m);
+  in.Number("wall_height_m", s.arena.wall_height_m);
+  in.Number("wall_thickness_m", s.arena.wall_thickness_m);
+  if (auto list = in.Get("obstacles")) {
+    const std::string list_path = in.PathOf("obstacles");
+    if (list->IsNull()) return;
+    RequireList(ctx, *list, list_path);
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      s.arena.obstacles.push_back(LoadObstacle(ctx, (*list)[i], Indexed(list_path, i)));
+    }
+  }
+}
+
+void LoadBeacons(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  RequireList(ctx, node, path);
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const MapIn in(ctx, node[i], Indexed(path, i), {"id", "position", "radius_m", "height_m"});
+    sim::BeaconConfig b;
+    b.id = ReadInt(ctx, in.Require("id"), in.PathOf("id"));
+    b.p_W = ReadVector<2>(ctx, in.Require("position"), in.PathOf("position"));
+    in.Number("radius_m", b.radius_m);
+    in.Number("height_m", b.height_m);
+    s.beacons.push_back(b);
+  }
+}
+
+void LoadRobot(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(
+      ctx, node, path,
+      {"start", "wheel_radius_m", "wheel_base_m", "wheel_width_m", "mass_kg", "wheel_mass_kg",
+       "chassis_size_m", "chassis_clearance_m", "wheel_friction", "max_motor_torque_Nm",
+       "max_wheel_speed_rad_s", "max_wheel_accel_rad_s2", "encoder_ticks_per_rev",
+       "encoder_tick_noise_std", "odometry_wheel_variance_m2_per_m"});
+  robot::RobotParams& r = s.robot;
+  if (auto start = in.Get("start")) {
+    const MapIn st(ctx, *start, in.PathOf("start"), {"x", "y", "theta_deg"});
+    st.Number("x", s.start_W.p.x());
+    st.Number("y", s.start_W.p.y());
+    st.AngleDeg("theta_deg", s.start_W.theta);
+  }
+  in.Number("wheel_radius_m", r.wheel_radius_m);
+  in.Number("wheel_base_m", r.wheel_base_m);
+  in.Number("wheel_width_m", r.wheel_width_m);
+  in.Number("mass_kg", r.mass_kg);
+  in.Number("wheel_mass_kg", r.wheel_mass_kg);
+  in.Vector<3>("chassis_size_m", r.chassis_size_m);
+  in.Number("chassis_clearance_m", r.chassis_clearance_m);
+  in.Number("wheel_friction", r.wheel_friction);
+  in.Number("max_motor_torque_Nm", r.max_motor_torque_Nm);
+  in.Number("max_wheel_speed_rad_s", r.max_wheel_speed_rad_s);
+  in.Number("max_wheel_accel_rad_s2", r.max_wheel_accel_rad_s2);
+  in.Integer("encoder_ticks_per_rev", r.encoder_ticks_per_rev);
+  in.Number("encoder_tick_noise_std", r.encoder_tick_noise_std);
+  in.Number("odometry_wheel_variance_m2_per_m", r.odometry_wheel_variance_m2_per_m);
+}
+
+void LoadController(const Context& ctx, const YAML::Node& node, const std::string& path,
+                    Scenario& s) {
+  using robot::FeedbackSource;
+  const MapIn in(
+      ctx, node, path,
+      {"waypoints", "speed_m_s", "max_turn_rate_rad_s", "heading_gain", "waypoint_tolerance_m",
+       "loop", "turn_in_place_threshold_rad", "approach_distance_m", "feedback"});
+  robot::ControllerParams& c = s.controller;
+  const std::string wp_path = in.PathOf("waypoints");
+  const YAML::Node waypoints = RequireList(ctx, in.Require("waypoints"), wp_path);
+  c.waypoints_W.clear();
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    c.waypoints_W.push_back(ReadVector<2>(ctx, waypoints[i], Indexed(wp_path, i)));
+  }
+  in.Number("speed_m_s", c.speed_m_s);
+  in.Number("max_turn_rate_rad_s", c.max_turn_rate_rad_s);
+  in.Number("heading_gain", c.heading_gain);
+  in.Number("waypoint_tolerance_m", c.waypoint_tolerance_m);
+  in.Bool("loop", c.loop);
+  in.Number("turn_in_place_threshold_rad", c.turn_in_place_threshold_rad);
+  in.Number("approach_distance_m", c.approach_distance_m);
+  if (auto f = in.Get("feedback")) {
+    c.feedback = ReadEnum<FeedbackSource>(ctx, *f, in.PathOf("feedback"),
+                                          {{"truth", FeedbackSource::kTruth},
+                                           {"odometry", FeedbackSource::kOdometry},
+                                           {"estimate", FeedbackSource::kEstimate}});
+  }
+}
+
+void LoadExpect(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path,
+                 {"position_rmse_m", "heading_rmse_deg", "final_waypoint_error_m"});
+  in.OptionalNumber("position_rmse_m", s.expect.position_rmse_m);
+  in.OptionalNumber("heading_rmse_deg", s.expect.heading_rmse_deg);
+  in.OptionalNumber("final_waypoint_error_m", s.expect.final_waypoint_error_m);
+}
+
+void LoadOutput(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path, {"sample_hz"});
+  in.Number("sample_hz", s.output.sample_hz);
+}
+
+/// A top-level section of the file. Adding a section (sensor:, localization:, render:) is one
+/// loader function and one row here.
+struct Section {
+  const char* key;
+  bool required;
+  void (*load)(const Context&, const YAML::Node&, const std::string& path, Scenario&);
+};
+
+constexpr Section kSections[] = {
+    {"physics", false, LoadPhysics},      {"arena", false, LoadArena},
+    {"beacons", true, LoadBeacons},       {"robot", false, LoadRobot},
+    {"controller", true, LoadController}, {"expect", false, LoadExpect},
+    {"output", false, LoadOutput},
+};
+
+void LoadTop(const Context& ctx, const YAML::Node& root, Scenario& s) {
+  std::vector<std::string> keys = {"name", "seed", "duration_s"};
+  for (const Section& section : kSections) keys.emplace_back(section.key);
+  const MapIn in(ctx, root, "", keys);
+  if (auto n = in.Get("name")) s.name = ReadString(ctx, *n, "name");
+  if (auto n = in.Get("seed")) s.seed = ReadUint64(ctx, *n, "seed");
+  in.Number("duration_s", s.duration_s);
+  for (const Section& section : kSections) {
+    const std::optional<YAML::Node> node =
+        section.required ? std::optional<YAML::Node>(in.Require(section.key)) : in.Get(section.key);
+    if (node) section.load(ctx, *node, section.key, s);
+  }
+}
+
+/// Writes one override into the tree, creating maps on the way; list items must exist.
+void ApplyOverride(const Context& ctx, YAML::Node& root, const Override& o) {
+  const auto segments = ParsePath(o.path);
+  if (!segments) {
+    ctx.FailOverride(o, o.path,
+                     "malformed key path in --set (expected e.g. robot.wheel_radius_m or "
+                     "arena.obstacles[0].radius_m)");
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    ctx.FailOverride(o, o.path, "the value '" + o.value + "' is not valid YAML: " + e.msg);
+  }
+  YAML::Node node = root;
+  std::string path;
+  for (std::size_t k = 0; k < segments->size(); ++k) {
+    const Segment& seg = (*segments)[k];
+    const bool last = k + 1 == segments->size();
+    if (seg.index) {
+      const std::size_t i = *seg.index;
+      if (!node.IsSequence())
+        ctx.FailOverride(
+            o, path,
+            "is " + Describe(node) + ", not a list, so [" + std::to_string(i) + "] does not apply");
+      if (i >= node.size()) {
+        ctx.FailOverride(
+            o, Indexed(path, i),
+            "no such item; " + path + " has " + std::to_string(node.size()) + " item(s)");
+      }
+      path = Indexed(path, i);
+      if (last) {
+        node[i] = value;
+        return;
+      }
+      YAML::Node child = node[i];
+      node.reset(child);
+    } else {
+      if (!node.IsMap() && !node.IsNull()) {
+        ctx.FailOverride(
+            o, path,
+            "is " + Describe(node) + ", not a map, so key '" + seg.key + "' does not apply");
+      }
+      path = Join(path, seg.key);
+      if (last) {
+        node[seg.key] = value;
+        return;
+      }
+      YAML::Node child = node[seg.key];
+      if (!child.IsDefined()) node[seg.key] = YAML::Node(YAML::NodeType::Map);
+      child.reset(node[seg.key]);
+      node.reset(child);
+    }
+  }
+}
+
+/// Struct field names that differ from their YAML key (the YAML says the frame or unit the
+/// user writes, the struct the one the code uses).
+std::string ToYamlPath(const std::string& field_path) {
+  static const std::pair<std::string_view, std::string_view> kRenames[] = {
+      {"p_W", "position"},
+      {"waypoints_W", "waypoints"},
+      {"yaw_rad", "yaw_deg"},
+      {"start_W", "start"}};
+  const auto segments = ParsePath(field_path);
+  if (!segments) return field_path;
+  std::string out;
+  for (const Segment& seg : *segments) {
+    if (seg.index) {
+      out = Indexed(out, *seg.index);
+      continue;
+    }
+    std::string_view key = seg.key;
+    for (const auto& [from, to] : kRenames) {
+      if (key == from) key = to;
+    }
+    out = Join(out, key);
+  }
+  return out;
+}
+
+/// The node at a key path of the tree, if there is one.
+std::optional<YAML::Node> NodeAt(const YAML::Node& root, const std::string& path) {
+  const auto segments = ParsePath(path);
+  if (!segments) return std::nullopt;
+  YAML::Node node = root;
+  for (const Segment& seg : *segments) {
+    YAML::Node child;
+    if (seg.index) {
+      if (!node.IsSequence() || *seg.index >= node.size()) return std::nullopt;
+      child.reset(node[*seg.index]);
+    } else {
+      if (!node.IsMap() || !node[seg.key].IsDefined()) return std::nullopt;
+      child.reset(node[seg.key]);
+    }
+    node.reset(child);
+  }
+  return node;
+}
+
+/// Replaces a leading re-formatted number ("-0.050000000000000003 is out of range") by the
+/// text the user wrote ("-0.05 is out of range").
+std::string WithUserValue(const std::string& detail, const std::optional<YAML::Node>& node) {
+  if (!node || !node->IsScalar()) return detail;
+  double value = 0.0;
+  if (!YAML::convert<double>::decode(*node, value)) return detail;
+  const std::string formatted = totalsim::detail::FormatValue(value);
+  if (detail.rfind(formatted + " ", 0) != 0) return detail;
+  return node->Scalar() + detail.substr(formatted.size());
+}
+
+}  // namespace
+
+Override ParseOverride(std::string_view assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw ScenarioError("", "--set " + std::string(assignment) +
+                                ": expected key.path=value, e.g. robot.wheel_radius_m=0.04");
+  }
+  return {std::string(assignment.substr(0, eq)), std::string(assignment.substr(eq + 1))};
+}
+
+Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
+                            const std::vector<Override>& overrides) {
+  Context ctx(source_name, overrides);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(
+        "", source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) {
+    throw ScenarioError("", source_name + ": the file is empty; a scenario is a map of keys");
+  }
+  if (!root.IsMap()) {
+    throw ScenarioError("", source_name + ":" + std::to_string(root.Mark().line + 1) +
+                                ": a scenario is a map of keys, got " + Describe(root));
+  }
+  ctx.RecordMarks(root, "");
+  for (const Override& o : overrides) ApplyOverride(ctx, root, o);
+
+  Scenario scenario;
+  LoadTop(ctx, root, scenario);
+  try {
+    scenario.Validate();
+  } catch (const ValidationError& e) {
+    const std::string path = ToYamlPath(e.field());
+    ctx.Fail(path, WithUserValue(e.Detail(), NodeAt(root, path)));
+  }
+  return scenario;
+}
+
+Scenario LoadScenarioFile(const std::filesystem::path& path,
+                          const std::vector<Override>& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw ScenarioError("", path.string() + ": no such scenario file");
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError("", path.string() + ": is a directory, not a scenario file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw ScenarioError("", path.string() + ": cannot read the file");
+  return LoadScenarioString(text.str(), path.string(), overrides);
+}
+
+}  // namespace totalsim::scenarios

@@ -1,0 +1,242 @@
+// Tests of `totalsim errormap` (apps/totalsim/errormap_command.cpp): the real binary runs on a
+// small grid in a temporary folder; its files, their columns and its exit codes are checked
+// against the contract in its --help.
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr const char* kHeader =
+    "x,y,pos_std_m,pos_rms_m,heading_std_b1_deg,heading_std_deg,mean_inv_abs_d,ok_fraction";
+const std::vector<std::string> kCases = {"config1_sigma0.01deg", "config1_sigma0.1deg",
+                                         "config2_sigma0.01deg", "config2_sigma0.1deg"};
+
+struct RunResult {
+  std::string out;
+  std::string err;
+  int exit_code = -1;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+bool GnuplotOnPath() {
+  const char* path = std::getenv("PATH");
+  std::istringstream in(path ? path : "");
+  for (std::string folder; std::getline(in, folder, ':');) {
+    if (!folder.empty() && ::access((folder + "/gnuplot").c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+class ErrormapCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("totalsim_errormap_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  /// Runs `totalsim errormap ARGS...`; with path_override, PATH is replaced by it.
+  RunResult Run(const std::vector<std::string>& args, const char* path_override = nullptr) {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    std::vector<std::string> argv_text{TOTALSIM_CLI_PATH, "errormap"};
+    argv_text.insert(argv_text.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& arg : argv_text) argv.push_back(arg.data());
+    argv.push_back(nullptr);
+
+    std::vector<std::string> env_text;
+    for (char** e = environ; *e != nullptr; ++e) {
+      const std::string entry = *e;
+      if (path_override == nullptr || entry.rfind("PATH=", 0) != 0) env_text.push_back(entry);
+    }
+    if (path_override != nullptr) env_text.push_back(std::string("PATH=") + path_override);
+    std::vector<char*> envp;
+    for (std::string& entry : env_text) envp.push_back(entry.data());
+    envp.push_back(nullptr);
+
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&actions);
+    RunResult result;
+    EXPECT_EQ(spawned, 0) << "cannot start " << TOTALSIM_CLI_PATH;
+    if (spawned != 0) return result;
+    int status = 0;
+    EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFEXITED(status)) << "the program did not exit normally (crashed?)";
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadFile(out);
+    result.err = ReadFile(err);
+    return result;
+  }
+
+  /// Every case's CSV: the header, then 21 x 21 rows of 8 fields, x fastest, ok points finite.
+  void ExpectCsvs(const fs::path& out) {
+    for (const std::string& name : kCases) {
+      SCOPED_TRACE(name);
+      const std::vector<std::string> lines = Lines(ReadFile(out / (name + ".csv")));
+      ASSERT_EQ(lines.size(), 1u + 21 * 21);
+      EXPECT_EQ(lines[0], kHeader);
+      EXPECT_EQ(lines[1].rfind("-2,-2,", 0), 0u) << lines[1];
+      EXPECT_EQ(lines[2].rfind("-1.8,-2,", 0), 0u) << lines[2];
+      int nan_rows = 0;
+      for (std::size_t n = 1; n < lines.size(); ++n) {
+        EXPECT_EQ(std::count(lines[n].begin(), lines[n].end(), ','), 7) << lines[n];
+        nan_rows += lines[n].find("nan") != std::string::npos ? 1 : 0;
+      }
+      // B1 is a grid point in both configurations: that point alone has no statistics.
+      EXPECT_EQ(nan_rows, 1);
+    }
+    EXPECT_TRUE(fs::exists(out / "report.md"));
+    EXPECT_TRUE(fs::exists(out / "report.json"));
+    EXPECT_THAT(ReadFile(out / "report.json"), HasSubstr("\"spearman_inv_abs_d_pos_std\""));
+    for (const auto& entry : fs::directory_iterator(out)) {
+      EXPECT_FALSE(entry.path().filename().string().ends_with(".tmp")) << entry.path();
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ErrormapCliTest, SmallGridWritesTheCsvsTheReportAndThePngs) {
+  const fs::path out = dir_ / "maps";
+  const RunResult run =
+      Run({"--out", out.string(), "--step", "0.2", "--trials", "50", "--threads", "2"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("Spearman"));
+  ExpectCsvs(out);
+  if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not installed: PNGs not checked";
+  for (const std::string& name : kCases) {
+    for (const char* map : {"pos_std", "heading_std_b1", "heading_std", "inv_abs_d"}) {
+      for (const char* scale : {"_eq.png", "_log.png"}) {
+        const fs::path png = out / (name + "_" + map + scale);
+        ASSERT_TRUE(fs::exists(png)) << png;
+        EXPECT_EQ(ReadFile(png).substr(1, 3), "PNG") << png;
+      }
+    }
+  }
+  EXPECT_TRUE(fs::exists(out / "fig5_eq.png"));
+  EXPECT_TRUE(fs::exists(out / "fig5_log.png"));
+}
+
+TEST_F(ErrormapCliTest, WithoutGnuplotTheCsvsAreWrittenAndThePngsSkipped) {
+  const fs::path out = dir_ / "maps";
+  const RunResult run =
+      Run({"--out", out.string(), "--step", "0.2", "--trials", "50"}, "/nonexistent");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("PNGs skipped"));
+  ExpectCsvs(out);
+  EXPECT_FALSE(fs::exists(out / "fig5_eq.png"));
+}
+
+TEST_F(ErrormapCliTest, SameSeedSameBytesWhateverTheThreadCount) {
+  const std::vector<std::string> common = {"--step",  "0.25",        "--trials",
+                                           "40",      "--no-plots",  "--beacons",
+                                           "config1", "--sigma-deg", "0.1"};
+  std::vector<std::string> a = common, b = common;
+  a.insert(a.end(), {"--out", (dir_ / "a").string(), "--threads", "1"});
+  b.insert(b.end(), {"--out", (dir_ / "b").string(), "--threads", "2"});
+  ASSERT_EQ(Run(a).exit_code, 0);
+  ASSERT_EQ(Run(b).exit_code, 0);
+  const std::string csv = "config1_sigma0.1deg.csv";
+  EXPECT_EQ(ReadFile(dir_ / "a" / csv), ReadFile(dir_ / "b" / csv));
+  EXPECT_FALSE(ReadFile(dir_ / "a" / csv).empty());
+}
+
+TEST_F(ErrormapCliTest, EncoderAndCustomBeaconsNameTheirFiles) {
+  const fs::path out = dir_ / "enc";
+  const RunResult run = Run({"--out", out.string(), "--step", "0.5", "--trials", "20", "--no-plots",
+                             "--beacons=-1,0,1,0,0,2", "--beacons", "config1", "--encoder-ticks",
+                             "4096", "--noise", "quantized"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(fs::exists(out / "custom1_ticks4096.csv"));
+  EXPECT_TRUE(fs::exists(out / "config1_ticks4096.csv"));
+  const RunResult both =
+      Run({"--out", out.string(), "--step", "0.5", "--trials", "20", "--no-plots", "--beacons",
+           "config2", "--sigma-deg", "0.05", "--encoder-ticks", "4096"});
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_TRUE(fs::exists(out / "config2_sigma0.05deg_ticks4096.csv"));
+}
+
+TEST_F(ErrormapCliTest, BadValuesExitTwoNamingTheOptionAndTheRange) {
+  const std::string out = (dir_ / "bad").string();
+  struct BadCase {
+    std::vector<std::string> args;
+    std::string expected;  // a part of the message
+  };
+  const std::vector<BadCase> cases = {
+      {{"--step", "0"}, "--step: 0 is out of range (0, 100]"},
+      {{"--step=-0.1"}, "--step"},
+      {{"--step", "1e-5"}, "--step"},  // too many points
+      {{"--trials", "1"}, "--trials: 1 is out of range [2, "},
+      {{"--sigma-deg", "0"}, "--sigma-deg: 0 is out of range (0, 10]"},
+      {{"--sigma-deg", "0.01,20"}, "--sigma-deg: 20 is out of range (0, 10]"},
+      {{"--area", "1,0,0,1"}, "--area"},
+      {{"--area", "0,1,0"}, "--area: expected 4"},
+      {{"--beacons", "0,0,0,0,1,1"}, "--beacons"},
+      {{"--beacons", "1,2,3"}, "--beacons: expected 6"},
+      {{"--beacons", "config3"}, "--beacons"},
+      {{"--noise", "uniform"}, "--noise"},
+      {{"--noise", "quantized"}, "--encoder-ticks"},
+      {{"--encoder-ticks", "2"}, "--encoder-ticks: 2 is out of range [8, "},
+      {{"--encoder-ticks", "4096", "--noise", "gaussian"}, "--encoder-ticks"},
+      {{"--threads", "1000"}, "--threads: 1000 is out of range [0, 256]"},
+      {{"--trials", "many"}, "--trials"},
+  };
+  for (const BadCase& bad : cases) {
+    std::vector<std::string> args = {"--out", out, "--no-plots"};
+    args.insert(args.end(), bad.args.begin(), bad.args.end());
+    const RunResult run = Run(args);
+    std::string joined;
+    for (const std::string& a : bad.args) joined += a + " ";
+    EXPECT_EQ(run.exit_code, 2) << joined << run.err;
+    EXPECT_THAT(run.err, HasSubstr(bad.expected)) << joined;
+  }
+  const RunResult no_out = Run({"--step", "0.5"});
+  EXPECT_EQ(no_out.exit_code, 2);
+  EXPECT_THAT(no_out.err, HasSubstr("--out"));
+  EXPECT_FALSE(fs::exists(out + "/config1_sigma0.01deg.csv"));
+}
+
+}  // namespace

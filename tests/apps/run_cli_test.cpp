@@ -1,0 +1,334 @@
+// `totalsim run` end to end: the real binary on real and malformed scenario files.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+/// A unit quaternion's norm is 1 up to the rounding of sin/cos and of the shortest decimal
+/// text: a few ulps, far below 1e-12.
+constexpr double kUnitNormTol = 1e-12;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string Quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+class RunCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("totalsim_run_cli_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// Runs `totalsim run ARGS...` with stdout and stderr captured (stderr is not a terminal).
+  CliResult Run(const std::vector<std::string>& args) const {
+    std::string command = Quote(TOTALSIM_CLI_PATH) + " run";
+    for (const std::string& a : args) {
+      command += ' ';
+      command += Quote(a);
+    }
+    command += " >" + Quote((dir_ / "stdout").string()) + " 2>" + Quote((dir_ / "stderr").string());
+    const int status = std::system(command.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadAll(dir_ / "stdout");
+    r.err = ReadAll(dir_ / "stderr");
+    return r;
+  }
+
+  /// The shipped default scenario, shortened (tests stay fast; the file is reused as is).
+  CliResult RunDefault(const fs::path& out, std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {
+        std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--out", out.string(),
+        "--set", "duration_s=2"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return Run(args);
+  }
+
+  fs::path dir_;
+};
+
+/// A valid scenario, line by line, that the malformed cases below edit.
+const std::vector<std::string> kValid = {
+    "name: t",                                                      // 1
+    "duration_s: 1",                                                // 2
+    "physics: {step_s: 0.001}",                                     // 3
+    "arena:",                                                       // 4
+    "  size_m: [4.0, 4.0]",                                         // 5
+    "  obstacles:",                                                 // 6
+    "    - {type: cylinder, position: [1.5, 1.5], radius_m: 0.1}",  // 7
+    "beacons:",                                                     // 8
+    "  - {id: 1, position: [0.0, 1.0]}",                            // 9
+    "  - {id: 2, position: [-0.866, -0.5]}",                        // 10
+    "  - {id: 3, position: [0.866, -0.5]}",                         // 11
+    "robot:",                                                       // 12
+    "  wheel_radius_m: 0.05",                                       // 13
+    "controller:",                                                  // 14
+    "  waypoints: [[1.0, -1.0]]",                                   // 15
+    "  feedback: odometry",                                         // 16
+};
+
+struct MalformedCase {
+  const char* label;
+  int line;                 ///< 1-based line of kValid to replace (0: none)
+  const char* replacement;  ///< the new text of that line ("" deletes it)
+  const char* expected;     ///< must appear in stderr: location and key
+};
+
+void PrintTo(const MalformedCase& c, std::ostream* os) { *os << c.label; }
+
+std::string Edited(const MalformedCase& c) {
+  std::string text;
+  for (std::size_t i = 0; i < kValid.size(); ++i) {
+    const bool replaced = static_cast<int>(i + 1) == c.line;
+    const std::string line = replaced ? c.replacement : kValid[i];
+    if (!(replaced && line.empty())) text += line + "\n";
+  }
+  return text;
+}
+
+const MalformedCase kMalformed[] = {
+    {"unknown_key", 2, "duraton_s: 1", "bad.yaml:2: duraton_s: unknown key"},
+    {"typo_nested_key", 13, "  wheel_radious_m: 0.05",
+     "bad.yaml:13: robot.wheel_radious_m: unknown key"},
+    {"negative_duration", 2, "duration_s: -1",
+     "bad.yaml:2: duration_s: -1 is out of range (0, "},
+    {"zero_step", 3, "physics: {step_s: 0}",
+     "bad.yaml:3: physics.step_s: 0 is out of range (0, 0.02]"},
+    {"wheel_radius_out_of_range", 13, "  wheel_radius_m: 1.5",
+     "bad.yaml:13: robot.wheel_radius_m: 1.5 is out of range (0, 1]"},
+    {"string_for_number", 13, "  wheel_radius_m: abc",
+     "bad.yaml:13: robot.wheel_radius_m: expected a number, got 'abc'"},
+    {"list_for_map", 3, "physics: [0.001]",
+     "bad.yaml:3: physics: expected a map of keys, got a list"},
+    {"two_beacons", 11, "", "bad.yaml:8: beacons: 2 given, at least 3 are required"},
+    {"duplicate_beacon_id", 11, "  - {id: 2, position: [0.866, -0.5]}",
+     "bad.yaml:11: beacons[2].id: 2 is already the id of beacons[1]"},
+    {"bad_feedback", 16, "  feedback: gps",
+     "bad.yaml:16: controller.feedback: 'gps' is not one of truth, odometry, estimate"},
+    {"bad_obstacle_type", 7, "    - {type: cone, position: [1.5, 1.5]}",
+     "bad.yaml:7: arena.obstacles[0].type: 'cone' is not one of cylinder, box"},
+    {"obstacle_radius", 7, "    - {type: cylinder, position: [1.5, 1.5], radius_m: -0.1}",
+     "bad.yaml:7: arena.obstacles[0].radius_m: -0.1 is out of range (0, 100]"},
+    {"malformed_yaml", 15, "  waypoints: [[1.0, -1.0]", "bad.yaml:"},
+    {"waypoint_outside_arena", 15, "  waypoints: [[1.0, -1.0], [3.0, 0.0]]",
+     "bad.yaml:15: controller.waypoints[1]: (3, 0) is outside the arena"},
+    {"missing_waypoints", 15, "", "bad.yaml:14: controller.waypoints: required key is missing"},
+    {"duplicate_key", 16, "  feedback: odometry\n  feedback: truth",
+     "bad.yaml:17: controller.feedback: duplicate key"},
+    {"wrong_vector_size", 5, "  size_m: [4.0]",
+     "bad.yaml:5: arena.size_m: expected a list of 2 numbers, got a list of 1"},
+};
+
+class MalformedScenarioTest : public RunCliTest,
+                              public ::testing::WithParamInterface<MalformedCase> {};
+
+TEST_P(MalformedScenarioTest, ExitsTwoNamingFileLineAndKey) {
+  const MalformedCase& c = GetParam();
+  const fs::path file = dir_ / "bad.yaml";
+  WriteFile(file, Edited(c));
+  const CliResult r = Run({file.string(), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(std::string(dir_ / c.expected))) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing is written for bad input";
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, MalformedScenarioTest, ::testing::ValuesIn(kMalformed),
+                         [](const auto& test_info) { return std::string(test_info.param.label); });
+
+TEST_F(RunCliTest, TheUneditedTableScenarioIsValid) {
+  const fs::path file = dir_ / "ok.yaml";
+  WriteFile(file, Edited({"none", 0, "", ""}));
+  const CliResult r = Run({file.string(), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(RunCliTest, MissingFileExitsTwo) {
+  const CliResult r = Run({(dir_ / "nope.yaml").string(), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("nope.yaml: no such scenario file"));
+}
+
+TEST_F(RunCliTest, MissingOutIsAUsageError) {
+  const CliResult r = Run({std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--out"));
+}
+
+TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
+  const fs::path out = dir_ / "a" / "b";  // parents are created
+  const CliResult r = RunDefault(out, {"--set", "expect={}"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "no progress bar when stderr is not a terminal";
+
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(out)) names.insert(entry.path().filename());
+  EXPECT_EQ(names, (std::set<std::string>{"trajectory.csv", "true.tum", "estimate.tum",
+                                          "odometry.tum", "summary.json"}))
+      << "and no temporary file left behind";
+
+  std::ifstream csv(out / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "t,x_true,y_true,theta_true,x_est,y_est,theta_est,x_odom,y_odom,theta_odom,ticks_left,"
+            "ticks_right");
+  int rows = 0;
+  double last_t = -1.0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+    last_t = std::stod(line.substr(0, line.find(',')));
+  }
+  EXPECT_EQ(rows, 2 * 100 + 1) << "duration_s * sample_hz rows, plus one at t = 0";
+  EXPECT_DOUBLE_EQ(last_t, 2.0);
+
+  for (const char* tum : {"true.tum", "estimate.tum", "odometry.tum"}) {
+    SCOPED_TRACE(tum);
+    std::ifstream in(out / tum);
+    int lines = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream fields(line);
+      std::vector<double> v;
+      for (double x; fields >> x;) v.push_back(x);
+      ASSERT_EQ(v.size(), 8u) << line;
+      EXPECT_NEAR(std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]), 1.0,
+                  kUnitNormTol)
+          << line;
+      EXPECT_EQ(v[4], 0.0) << "a pure yaw: qx = 0";
+      EXPECT_EQ(v[5], 0.0) << "a pure yaw: qy = 0";
+      ++lines;
+    }
+    EXPECT_EQ(lines, rows);
+  }
+
+  const auto summary = nlohmann::json::parse(ReadAll(out / "summary.json"));
+  for (const char* key :
+       {"scenario", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "position_rmse_m",
+        "position_max_m", "heading_rmse_deg", "heading_max_deg", "final_waypoint_error_m", "pass",
+        "failures", "steps", "samples", "odometry", "waypoints_reached"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["scenario"], "square_loop");
+  EXPECT_EQ(summary["seed"], 1);
+  EXPECT_DOUBLE_EQ(summary["sim_time_s"].get<double>(), 2.0);
+  EXPECT_EQ(summary["steps"], 2000);
+  EXPECT_EQ(summary["samples"], rows);
+  EXPECT_EQ(summary["pass"], true);
+  EXPECT_TRUE(summary["failures"].empty());
+}
+
+TEST_F(RunCliTest, SameSeedGivesByteIdenticalTrajectories) {
+  const std::vector<std::string> noisy = {
+      "--set", "robot.encoder_tick_noise_std=2", "--set", "expect={}", "--seed", "42"};
+  ASSERT_EQ(RunDefault(dir_ / "r1", noisy).exit_code, 0);
+  ASSERT_EQ(RunDefault(dir_ / "r2", noisy).exit_code, 0);
+  EXPECT_EQ(ReadAll(dir_ / "r1/trajectory.csv"), ReadAll(dir_ / "r2/trajectory.csv"));
+  EXPECT_EQ(ReadAll(dir_ / "r1/estimate.tum"), ReadAll(dir_ / "r2/estimate.tum"));
+  const auto summary = nlohmann::json::parse(ReadAll(dir_ / "r1/summary.json"));
+  EXPECT_EQ(summary["seed"], 42) << "--seed overrides the file's seed";
+}
+
+TEST_F(RunCliTest, DifferentSeedsDifferWhenNoiseIsOn) {
+  const std::vector<std::string> noisy = {"--set", "robot.encoder_tick_noise_std=2", "--set",
+                                          "expect={}"};
+  std::vector<std::string> a = noisy, b = noisy;
+  a.insert(a.end(), {"--seed", "1"});
+  b.insert(b.end(), {"--seed", "2"});
+  ASSERT_EQ(RunDefault(dir_ / "s1", a).exit_code, 0);
+  ASSERT_EQ(RunDefault(dir_ / "s2", b).exit_code, 0);
+  EXPECT_NE(ReadAll(dir_ / "s1/trajectory.csv"), ReadAll(dir_ / "s2/trajectory.csv"));
+}
+
+TEST_F(RunCliTest, ExitsOneWhenACriterionFails) {
+  const CliResult r = RunDefault(dir_ / "out", {"--set", "robot.encoder_tick_noise_std=2", "--set",
+                                                "expect={position_rmse_m: 1e-9}"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto summary = nlohmann::json::parse(ReadAll(dir_ / "out/summary.json"));
+  EXPECT_EQ(summary["pass"], false);
+  ASSERT_EQ(summary["failures"].size(), 1u);
+  EXPECT_THAT(summary["failures"][0].get<std::string>(), HasSubstr("position_rmse_m "));
+  EXPECT_THAT(summary["failures"][0].get<std::string>(), HasSubstr(" > 1e-09"));
+  EXPECT_THAT(r.out, HasSubstr("FAIL"));
+}
+
+TEST_F(RunCliTest, ExitsZeroWhenTheCriteriaHold) {
+  const CliResult r =
+      RunDefault(dir_ / "out", {"--set",
+                                "expect={position_rmse_m: 100, heading_rmse_deg: 360, "
+                                "final_waypoint_error_m: 100}"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("PASS"));
+}
+
+TEST_F(RunCliTest, SetOverridesAreAppliedAndChecked) {
+  CliResult r =
+      RunDefault(dir_ / "ok", {"--set", "controller.waypoints=[[0,0],[1,1]]", "--set",
+                               "robot.encoder_ticks_per_rev=512", "--set", "expect={}", "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "") << "--quiet";
+
+  r = RunDefault(dir_ / "bad1", {"--set", "robot.wheel_radius=0.1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("(--set robot.wheel_radius=0.1): robot.wheel_radius: unknown key"));
+
+  r = RunDefault(dir_ / "bad2", {"--set", "robot.wheel_radius_m=big"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("robot.wheel_radius_m: expected a number, got 'big'"));
+
+  r = RunDefault(dir_ / "bad3", {"--set", "arena.obstacles[0].radius_m=0.2"});
+  EXPECT_EQ(r.exit_code, 2) << "square_loop has no obstacles";
+  EXPECT_THAT(r.err, HasSubstr("arena.obstacles"));
+
+  r = RunDefault(dir_ / "bad4", {"--set", "no_equals"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("expected key.path=value"));
+}
+
+TEST_F(RunCliTest, UnwritableOutputDirectoryExitsTwo) {
+  WriteFile(dir_ / "a_file", "x");
+  const CliResult r = RunDefault(dir_ / "a_file" / "out");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot create the output directory"));
+}
+
+}  // namespace

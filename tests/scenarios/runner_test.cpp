@@ -1,0 +1,214 @@
+#include "scenarios/runner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "scenarios/run_output.hpp"
+#include "scenarios/scenario_loader.hpp"
+#include "scenarios/seeds.hpp"
+
+namespace totalsim::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+/// The shipped default scenario, shortened to a few simulated seconds.
+Scenario ShortDefault(double duration_s = 2.0) {
+  Scenario s = LoadScenarioFile(fs::path(TOTALSIM_SOURCE_DIR) / "scenarios/square_loop.yaml");
+  s.duration_s = duration_s;
+  s.expect = {};
+  return s;
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class RunnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("totalsim_runner_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(RunnerTest, StepAndSampleCounts) {
+  Scenario s = ShortDefault(3.0);
+  EXPECT_EQ(StepCount(s), 3000);
+  EXPECT_EQ(SampleCount(s), 301);
+  s.output.sample_hz = 30.0;  // a period of 33.3 steps: rows at the nearest step
+  EXPECT_EQ(SampleCount(s), 91);
+  s.output.sample_hz = 1000.0;
+  EXPECT_EQ(SampleCount(s), 3001);
+
+  s.output.sample_hz = 100.0;
+  const RunSummary summary = RunScenario(s);
+  EXPECT_EQ(summary.steps, 3000);
+  EXPECT_EQ(summary.samples, 301);
+  EXPECT_DOUBLE_EQ(summary.sim_time_s, 3.0);
+  EXPECT_GT(summary.real_time_factor, 0.0);
+}
+
+/// Counts the hook calls and replaces the estimate by the truth, as a perfect localizer would.
+class PerfectLocalizer : public RunObserver {
+ public:
+  void OnStart(RunState&) override { ++starts; }
+  void OnStep(RunState& state) override {
+    ++steps;
+    state.X_WB_est = state.X_WB_true;
+    state.estimate_source = "perfect";
+  }
+  std::vector<std::string> ExtraColumns() const override { return {"probe_step"}; }
+  void OnSample(const RunState& state, std::vector<double>& values) override {
+    ++samples;
+    values.push_back(static_cast<double>(state.step));
+  }
+  void OnFinish(const RunState&, RunSummary& summary) override {
+    summary.extra["probe_steps"] = steps;
+  }
+  int starts = 0;
+  int steps = 0;
+  int samples = 0;
+};
+
+TEST_F(RunnerTest, ObserversPlugIntoTheLoop) {
+  Scenario s = ShortDefault();
+  s.controller.feedback = robot::FeedbackSource::kEstimate;
+  PerfectLocalizer probe;
+  RunOptions options;
+  options.out_dir = dir_;
+  options.observers = {&probe};
+  const RunSummary summary = RunScenario(s, options);
+  EXPECT_EQ(probe.starts, 1);
+  EXPECT_EQ(probe.steps, summary.steps);
+  EXPECT_EQ(probe.samples, summary.samples);
+  EXPECT_EQ(summary.estimate_source, "perfect");
+  // The t = 0 sample is taken before any OnStep: the start pose, which is exact too.
+  EXPECT_EQ(summary.estimate.position_max_m, 0.0);
+  EXPECT_EQ(summary.estimate.heading_max_deg, 0.0);
+  EXPECT_EQ(summary.ToJson()["probe_steps"], summary.steps);
+
+  std::istringstream csv(ReadAll(dir_ / "trajectory.csv"));
+  std::string header, first, second;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::getline(csv, second);
+  EXPECT_THAT(header, ::testing::EndsWith(",ticks_right,probe_step"));
+  EXPECT_THAT(first, ::testing::EndsWith(",0"));
+  EXPECT_THAT(second, ::testing::EndsWith(",10")) << "100 Hz samples at 1 kHz: every 10 steps";
+}
+
+TEST_F(RunnerTest, SameSeedSameRunDifferentSeedDifferentNoise) {
+  Scenario s = ShortDefault();
+  s.robot.encoder_tick_noise_std = 2.0;
+  const RunSummary a = RunScenario(s);
+  const RunSummary b = RunScenario(s);
+  EXPECT_EQ(a.final_state_hash, b.final_state_hash);
+  EXPECT_EQ(a.odometry.position_rmse_m, b.odometry.position_rmse_m);
+  s.seed = 2;
+  const RunSummary c = RunScenario(s);
+  EXPECT_NE(a.odometry.position_rmse_m, c.odometry.position_rmse_m);
+}
+
+TEST_F(RunnerTest, SeedsDoNotMatterWithoutNoise) {
+  Scenario s = ShortDefault();
+  s.robot.encoder_tick_noise_std = 0.0;
+  const RunSummary a = RunScenario(s);
+  s.seed = 12345;
+  const RunSummary b = RunScenario(s);
+  EXPECT_EQ(a.final_state_hash, b.final_state_hash);
+  EXPECT_EQ(a.odometry.position_rmse_m, b.odometry.position_rmse_m);
+}
+
+TEST(SeedsTest, StreamsAreDistinctAndStable) {
+  EXPECT_NE(StreamSeed(1, Stream::kEncoders), StreamSeed(1, Stream::kSensor));
+  EXPECT_NE(StreamSeed(1, Stream::kEncoders), StreamSeed(2, Stream::kEncoders));
+  // SplitMix64 reference value (first output of the generator seeded with 0).
+  EXPECT_EQ(SplitMix64(0), 0xE220A8397B1DCDAFULL);
+}
+
+TEST_F(RunnerTest, DrivesToANearbyWaypointOnTruthFeedback) {
+  Scenario s = ShortDefault(6.0);
+  s.controller.waypoints_W = {Eigen::Vector2d(0.6, -1.0)};  // 0.6 m straight ahead
+  s.controller.feedback = robot::FeedbackSource::kTruth;
+  const RunSummary summary = RunScenario(s);
+  // The follower stops within waypoint_tolerance_m (0.05 m); allow the stopping overshoot
+  // of a 4 kg robot braking from 0.3 m/s on friction 1 (a few cm).
+  EXPECT_LT(summary.final_waypoint_error_m, 0.1);
+  EXPECT_EQ(summary.waypoints_reached, 1);
+}
+
+TEST_F(RunnerTest, ImpossibleCriterionFailsWithAReadableLine) {
+  Scenario s = ShortDefault();
+  s.robot.encoder_tick_noise_std = 2.0;
+  s.expect.position_rmse_m = 1e-9;
+  s.expect.final_waypoint_error_m = 100.0;
+  const RunSummary summary = RunScenario(s);
+  EXPECT_FALSE(summary.pass);
+  ASSERT_EQ(summary.failures.size(), 1u);
+  EXPECT_THAT(summary.failures[0], ::testing::MatchesRegex("position_rmse_m [0-9.e-]+ > 1e-09"));
+}
+
+TEST_F(RunnerTest, WritesOnlyCompleteFiles) {
+  RunOptions options;
+  options.out_dir = dir_ / "deep" / "er";
+  RunScenario(ShortDefault(0.5), options);
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(*options.out_dir)) {
+    names.insert(entry.path().filename());
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"trajectory.csv", "true.tum", "estimate.tum",
+                                          "odometry.tum", "summary.json"}));
+}
+
+TEST_F(RunnerTest, AFailedRunLeavesNoTemporaryFiles) {
+  fs::create_directories(dir_);
+  /// Throws from the middle of the run, as a crashing plug-in would.
+  class Thrower : public RunObserver {
+   public:
+    void OnStep(RunState& state) override {
+      if (state.step == 100) throw std::runtime_error("boom");
+    }
+  } thrower;
+  RunOptions options;
+  options.out_dir = dir_;
+  options.observers = {&thrower};
+  EXPECT_THROW(RunScenario(ShortDefault(), options), std::runtime_error);
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(RunnerTest, UnwritableDirectoryThrowsBeforeRunning) {
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / "file") << "x";
+  RunOptions options;
+  options.out_dir = dir_ / "file" / "out";
+  EXPECT_THROW(RunScenario(ShortDefault(), options), OutputError);
+}
+
+TEST(RunOutputTest, NumbersRoundTrip) {
+  for (double v : {0.1, -1.0 / 3.0, 1e-300, 6.02214076e23, 0.0, -0.0}) {
+    std::string text;
+    AppendNumber(text, v);
+    EXPECT_EQ(std::stod(text), v) << text;
+  }
+  std::string text;
+  AppendNumber(text, std::int64_t{-9007199254740993});
+  EXPECT_EQ(text, "-9007199254740993");
+}
+
+}  // namespace
+}  // namespace totalsim::scenarios

@@ -1,0 +1,221 @@
+#include "scenarios/scenario_loader.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace totalsim::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+/// The smallest valid scenario: only the required keys. Line numbers matter to the tests.
+constexpr const char* kMinimal =
+    "beacons:\n"                               // 1
+    "  - {id: 1, position: [0.0, 1.0]}\n"      // 2
+    "  - {id: 2, position: [-0.866, -0.5]}\n"  // 3
+    "  - {id: 3, position: [0.866, -0.5]}\n"   // 4
+    "controller:\n"                            // 5
+    "  waypoints: [[1.0, -1.0]]\n";            // 6
+
+/// The message of the ScenarioError that loading yaml (with overrides) throws; "" if none.
+std::string LoadError(const std::string& yaml, const std::vector<Override>& overrides = {}) {
+  try {
+    LoadScenarioString(yaml, "x.yaml", overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsAndValidates) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = LoadScenarioFile(entry.path());
+    EXPECT_NO_THROW(s.Validate());
+    EXPECT_EQ(s.name, entry.path().stem().string()) << "the name: key should match the file name";
+    ++count;
+  }
+  EXPECT_GE(count, 3);
+}
+
+TEST(ScenarioLoaderTest, DefaultScenarioHasTheDocumentedValues) {
+  const Scenario s =
+      LoadScenarioFile(std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios/square_loop.yaml");
+  EXPECT_EQ(s.name, "square_loop");
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.duration_s, 60.0);
+  EXPECT_EQ(s.physics.step_s, 0.001);
+  ASSERT_EQ(s.beacons.size(), 3u);
+  EXPECT_EQ(s.beacons[1].id, 2);
+  EXPECT_EQ(s.beacons[1].p_W, Eigen::Vector2d(-1.559, -0.9));
+  EXPECT_EQ(s.start_W.p, Eigen::Vector2d(0.0, -1.0));
+  ASSERT_EQ(s.controller.waypoints_W.size(), 4u);
+  EXPECT_EQ(s.controller.waypoints_W[2], Eigen::Vector2d(-1.0, 1.0));
+  EXPECT_EQ(s.controller.feedback, robot::FeedbackSource::kOdometry);
+  EXPECT_EQ(s.expect.position_rmse_m, 0.05);
+  EXPECT_EQ(s.output.sample_hz, 100.0);
+}
+
+TEST(ScenarioLoaderTest, AbsentKeysKeepTheStructDefaults) {
+  const Scenario s = LoadScenarioString(kMinimal, "x.yaml");
+  const Scenario defaults;
+  EXPECT_EQ(s.name, defaults.name);
+  EXPECT_EQ(s.seed, defaults.seed);
+  EXPECT_EQ(s.duration_s, defaults.duration_s);
+  EXPECT_EQ(s.physics.step_s, defaults.physics.step_s);
+  EXPECT_EQ(s.robot.wheel_radius_m, defaults.robot.wheel_radius_m);
+  EXPECT_EQ(s.robot.encoder_ticks_per_rev, defaults.robot.encoder_ticks_per_rev);
+  EXPECT_EQ(s.controller.speed_m_s, defaults.controller.speed_m_s);
+  EXPECT_EQ(s.beacons[0].radius_m, sim::BeaconConfig{}.radius_m);
+  EXPECT_FALSE(s.expect.position_rmse_m.has_value());
+  EXPECT_EQ(s.output.sample_hz, defaults.output.sample_hz);
+}
+
+TEST(ScenarioLoaderTest, DegreeKeysBecomeRadians) {
+  const std::string yaml =
+      std::string(kMinimal) +
+      "robot: {start: {x: 0.5, y: 0.25, theta_deg: 90}}\n"
+      "arena:\n"
+      "  obstacles:\n"
+      "    - {type: box, position: [1, 1], size_m: [0.1, 0.2], yaw_deg: -45}\n";
+  const Scenario s = LoadScenarioString(yaml, "x.yaml");
+  EXPECT_DOUBLE_EQ(s.start_W.theta, kPi / 2);
+  ASSERT_EQ(s.arena.obstacles.size(), 1u);
+  EXPECT_EQ(s.arena.obstacles[0].type, sim::ObstacleConfig::Type::kBox);
+  EXPECT_DOUBLE_EQ(s.arena.obstacles[0].yaw_rad, -kPi / 4);
+  EXPECT_EQ(s.arena.obstacles[0].size_m, Eigen::Vector2d(0.1, 0.2));
+}
+
+TEST(ScenarioLoaderTest, RangeErrorNamesFileLineKeyValueAndRange) {
+  const std::string yaml = std::string(kMinimal) + "robot:\n  wheel_radius_m: -0.05\n";
+  EXPECT_EQ(LoadError(yaml), "x.yaml:8: robot.wheel_radius_m: -0.05 is out of range (0, 1]");
+}
+
+TEST(ScenarioLoaderTest, NestedValidationErrorPointsAtTheListItem) {
+  const std::string yaml = std::string(kMinimal) +
+                           "arena:\n"                                                    // 7
+                           "  obstacles:\n"                                              // 8
+                           "    - {type: cylinder, position: [1, 1]}\n"                  // 9
+                           "    - {type: cylinder, position: [1, -1], radius_m: -1}\n";  // 10
+  EXPECT_EQ(LoadError(yaml), "x.yaml:10: arena.obstacles[1].radius_m: -1 is out of range (0, 100]");
+}
+
+TEST(ScenarioLoaderTest, StructFieldNamesAreReportedAsYamlKeys) {
+  const std::string yaml = std::string(kMinimal) + "arena: {size_m: [1, 1]}\n";
+  // The waypoint (1, -1) lies outside a 1 m x 1 m arena: reported under its YAML key.
+  EXPECT_THAT(LoadError(yaml), StartsWith("x.yaml:6: controller.waypoints[0]: (1, -1) is outside"));
+}
+
+TEST(ScenarioLoaderTest, UnknownKeySuggestsTheCloseSpelling) {
+  const std::string yaml = std::string(kMinimal) + "robot:\n  wheel_radus_m: 0.05\n";
+  const std::string error = LoadError(yaml);
+  EXPECT_THAT(error, StartsWith("x.yaml:8: robot.wheel_radus_m: unknown key"));
+  EXPECT_THAT(error, HasSubstr("did you mean wheel_radius_m?"));
+}
+
+TEST(ScenarioLoaderTest, KeysOfTheOtherObstacleTypeAreRejected) {
+  const std::string yaml = std::string(kMinimal) +
+                           "arena: {obstacles: [{type: cylinder, position: [0, 1], yaw_deg: 3}]}\n";
+  EXPECT_THAT(LoadError(yaml), StartsWith("x.yaml:7: arena.obstacles[0].yaw_deg: unknown key"));
+}
+
+TEST(ScenarioLoaderTest, DuplicateKeyIsAnError) {
+  const std::string yaml = std::string(kMinimal) + "duration_s: 5\nduration_s: 6\n";
+  EXPECT_EQ(LoadError(yaml), "x.yaml:8: duration_s: duplicate key (first given at line 7)");
+}
+
+TEST(ScenarioLoaderTest, WrongTypesAreErrors) {
+  EXPECT_EQ(LoadError(std::string(kMinimal) + "duration_s: abc\n"),
+            "x.yaml:7: duration_s: expected a number, got 'abc'");
+  EXPECT_EQ(LoadError(std::string(kMinimal) + "robot: [1, 2]\n"),
+            "x.yaml:7: robot: expected a map of keys, got a list");
+  EXPECT_EQ(LoadError(std::string(kMinimal) + "robot: {encoder_ticks_per_rev: 10.5}\n"),
+            "x.yaml:7: robot.encoder_ticks_per_rev: expected an integer, got '10.5'");
+  EXPECT_EQ(LoadError(std::string(kMinimal) + "seed: -3\n"),
+            "x.yaml:7: seed: expected an integer in [0, 18446744073709551615], got '-3'");
+  EXPECT_THAT(LoadError(std::string(kMinimal) + "arena: {size_m: [1, 2, 3]}\n"),
+              HasSubstr("arena.size_m: expected a list of 2 numbers, got a list of 3"));
+}
+
+TEST(ScenarioLoaderTest, MissingRequiredKeysAreErrors) {
+  EXPECT_EQ(LoadError("controller: {waypoints: [[0, 0]]}\n"),
+            "x.yaml: beacons: required key is missing");
+  EXPECT_EQ(LoadError("beacons: []\ncontroller: {speed_m_s: 0.2}\n"),
+            "x.yaml:2: controller.waypoints: required key is missing");
+  EXPECT_EQ(LoadError(std::string(kMinimal) + "beacons:\n"),
+            "x.yaml:7: beacons: duplicate key (first given at line 1)");
+}
+
+TEST(ScenarioLoaderTest, YamlSyntaxErrorNamesTheLine) {
+  EXPECT_THAT(LoadError(std::string(kMinimal) + "robot: {start: [\n"), StartsWith("x.yaml:"));
+  EXPECT_THAT(LoadError("name: a\n  bad: indentation\n"),
+              StartsWith("x.yaml:2: YAML syntax error"));
+  EXPECT_EQ(LoadError(""), "x.yaml: the file is empty; a scenario is a map of keys");
+}
+
+TEST(ScenarioLoaderTest, CrossFieldRules) {
+  EXPECT_EQ(LoadError("beacons: [{id: 1, position: [0, 1]}, {id: 2, position: [1, 0]}]\n"
+                      "controller: {waypoints: [[0, 0]]}\n"),
+            "x.yaml:1: beacons: 2 given, at least 3 are required");
+  EXPECT_THAT(LoadError("beacons:\n"
+                        "  - {id: 1, position: [0, 1]}\n"
+                        "  - {id: 2, position: [1, 0]}\n"
+                        "  - {id: 1, position: [-1, 0]}\n"
+                        "controller: {waypoints: [[0, 0]]}\n"),
+              StartsWith("x.yaml:4: beacons[2].id: 1 is already the id of beacons[0]"));
+  EXPECT_THAT(
+      LoadError(std::string(kMinimal) + "physics: {step_s: 0.02}\noutput: {sample_hz: 100}\n"),
+      StartsWith("x.yaml:8: output.sample_hz: 100 is out of range (0, 50]"));
+}
+
+TEST(ScenarioLoaderTest, OverridesChangeValuesBeforeValidation) {
+  const Scenario s = LoadScenarioString(
+      std::string(kMinimal) + "arena: {obstacles: [{type: cylinder, position: [1, 1]}]}\n",
+      "x.yaml",
+      {ParseOverride("robot.encoder_ticks_per_rev=512"),
+       ParseOverride("controller.waypoints=[[0,0],[1,1]]"),
+       ParseOverride("arena.obstacles[0].radius_m=0.2"),
+       ParseOverride("expect.position_rmse_m=0.1"), ParseOverride("name=sweep 1")});
+  EXPECT_EQ(s.robot.encoder_ticks_per_rev, 512);
+  ASSERT_EQ(s.controller.waypoints_W.size(), 2u);
+  EXPECT_EQ(s.controller.waypoints_W[1], Eigen::Vector2d(1, 1));
+  EXPECT_EQ(s.arena.obstacles[0].radius_m, 0.2);
+  EXPECT_EQ(s.expect.position_rmse_m, 0.1);
+  EXPECT_EQ(s.name, "sweep 1");
+}
+
+TEST(ScenarioLoaderTest, OverrideErrorsNameTheOverride) {
+  EXPECT_EQ(
+      LoadError(kMinimal, {ParseOverride("robot.wheel_radius_m=-1")}),
+      "x.yaml (--set robot.wheel_radius_m=-1): robot.wheel_radius_m: -1 is out of range (0, 1]");
+  EXPECT_THAT(LoadError(kMinimal, {ParseOverride("robot.no_such_key=1")}),
+              StartsWith("x.yaml (--set robot.no_such_key=1): robot.no_such_key: unknown key"));
+  EXPECT_THAT(LoadError(kMinimal, {ParseOverride("nope.deeper=1")}),
+              StartsWith("x.yaml (--set nope.deeper=1): nope: unknown key"));
+  EXPECT_EQ(LoadError(kMinimal, {ParseOverride("duration_s=abc")}),
+            "x.yaml (--set duration_s=abc): duration_s: expected a number, got 'abc'");
+  EXPECT_THAT(LoadError(kMinimal, {ParseOverride("beacons[7].id=3")}),
+              StartsWith("x.yaml (--set beacons[7].id=3): beacons[7]: no such item"));
+  EXPECT_THAT(LoadError(kMinimal, {ParseOverride("robot..x=3")}), HasSubstr("malformed key path"));
+  EXPECT_THAT(LoadError(kMinimal, {ParseOverride("name=[1")}), HasSubstr("is not valid YAML"));
+  EXPECT_THROW(ParseOverride("no_equals_sign"), ScenarioError);
+}
+
+TEST(ScenarioLoaderTest, MissingFileIsAnError) {
+  try {
+    LoadScenarioFile("/nonexistent/x.yaml");
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: no such scenario file");
+  }
+}
+
+}  // namespace
+}  // namespace totalsim::scenarios
