@@ -35,10 +35,13 @@ class ValidationError : public std::invalid_argument {
 };
 
 namespace detail {
-/// Shortest text that reads back as the same double (0.1 prints as "0.1").
+/// Shortest text that reads back as the same double (0.1 prints as "0.1"); whole numbers below
+/// 1e15 print without an exponent (1e9 as "1000000000", as a user would write a tick count).
 inline std::string FormatValue(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  char buffer[64];
+  const bool whole = std::isfinite(v) && std::abs(v) < 1e15 && v == std::trunc(v);
+  const auto result = whole ? std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed)
+                            : std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
 }
 }  // namespace detail
