@@ -1,6 +1,6 @@
 # Scenario files, their loader, the run loop and the run-directory writers: the component
 # that wires sim/, robot/ (and later sensor/, localization/) together.
 totalsim_component(totalsim_scenarios
-  SOURCES scenario.cpp scenario_loader.cpp run_output.cpp runner.cpp
-  DEPS totalsim_sim totalsim_robot totalsim_localization nlohmann_json::nlohmann_json
+  SOURCES scenario.cpp scenario_loader.cpp run_output.cpp runner.cpp closed_loop.cpp sweep.cpp
+  DEPS totalsim_sim totalsim_robot totalsim_sensor totalsim_localization nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)

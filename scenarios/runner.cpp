@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "scenarios/closed_loop.hpp"
 #include "scenarios/metrics.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/seeds.hpp"
@@ -165,7 +166,11 @@ nlohmann::json RunSummary::ToJson() const {
 
 RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   scenario.Validate();
-  const std::vector<RunObserver*>& observers = options.observers;
+  // The scenario's own plug-ins (kidnap, sensor + localizer) run before the caller's.
+  const std::vector<std::unique_ptr<RunObserver>> built_in = MakeScenarioObservers(scenario);
+  std::vector<RunObserver*> observers;
+  for (const auto& o : built_in) observers.push_back(o.get());
+  observers.insert(observers.end(), options.observers.begin(), options.observers.end());
 
   // Open the output first: an unwritable directory fails before any simulation work.
   std::unique_ptr<RunOutput> output;
@@ -263,6 +268,10 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   Check("heading_rmse_deg", summary.estimate.heading_rmse_deg, expect.heading_rmse_deg, summary);
   Check("final_waypoint_error_m", summary.final_waypoint_error_m, expect.final_waypoint_error_m,
         summary);
+  Check("final_position_error_m", summary.estimate.final_position_error_m,
+        expect.final_position_error_m, summary);
+  Check("final_heading_error_deg", summary.estimate.final_heading_error_deg,
+        expect.final_heading_error_deg, summary);
 
   for (RunObserver* o : observers) o->OnFinish(state, summary);
   if (output) output->Commit(summary.ToJson().dump(2) + "\n");

@@ -44,12 +44,63 @@ void RequireInsideArena(const std::string& field, const Eigen::Vector2d& p,
                                    detail::FormatValue(half.y()) + ")");
 }
 
+/// The sensor:, localization: and kidnap: sections and their cross-field rules.
+void ValidateSensing(const Scenario& s) {
+  if (s.sensor) {
+    Nested("sensor", [&] {
+      s.sensor->Validate();
+      s.sensor->ValidateAgainst(s.beacons);
+    });
+  }
+  if (s.localization_bearing_noise_std) {
+    // Checked in the unit of the key; the localizer's own bound is 0.5 rad.
+    RequireInRange("localization.bearing_noise_std_deg",
+                   RadToDeg(*s.localization_bearing_noise_std), 0.0, RadToDeg(0.5));
+  }
+  Nested("localization", [&] { s.localization.Validate(); });
+  // The localizer interpolates odometry back to the oldest bearing of a triplet.
+  const double buffer_s = s.localization.odometry_buffer_capacity * s.physics.step_s;
+  if (buffer_s < s.localization.max_bearing_age_s) {
+    throw ValidationError("localization.odometry_buffer_capacity",
+                          "localization.odometry_buffer_capacity: " +
+                              std::to_string(s.localization.odometry_buffer_capacity) +
+                              " samples cover " + detail::FormatValue(buffer_s) +
+                              " s at the physics rate, less than max_bearing_age_s (" +
+                              detail::FormatValue(s.localization.max_bearing_age_s) + " s)");
+  }
+  if (!s.sensor) {
+    const char* needs = s.expect.fix_position_rmse_m    ? "expect.fix_position_rmse_m"
+                        : s.expect.fix_heading_rmse_deg ? "expect.fix_heading_rmse_deg"
+                        : s.expect.min_fixes_accepted   ? "expect.min_fixes_accepted"
+                                                        : nullptr;
+    if (needs) {
+      throw ValidationError(
+          needs, std::string(needs) + ": needs a sensor: section (no fixes without one)");
+    }
+  }
+  if (s.kidnap) {
+    RequireInRange("kidnap.t_s", s.kidnap->t_s, 0.0, s.duration_s, /*lo_open=*/true,
+                   /*hi_open=*/true);
+    RequireFinite("kidnap.theta_deg", s.kidnap->to_W.theta);
+    RequireInsideArena("kidnap", s.kidnap->to_W.p, s.arena);
+  } else if (s.expect.kidnap_recovery_s) {
+    throw ValidationError("expect.kidnap_recovery_s",
+                          "expect.kidnap_recovery_s: needs a kidnap: section");
+  }
+}
+
 }  // namespace
 
 void ExpectConfig::Validate() const {
   RequirePositive("position_rmse_m", position_rmse_m);
   RequirePositive("heading_rmse_deg", heading_rmse_deg);
   RequirePositive("final_waypoint_error_m", final_waypoint_error_m);
+  RequirePositive("final_position_error_m", final_position_error_m);
+  RequirePositive("final_heading_error_deg", final_heading_error_deg);
+  RequirePositive("fix_position_rmse_m", fix_position_rmse_m);
+  RequirePositive("fix_heading_rmse_deg", fix_heading_rmse_deg);
+  RequirePositive("min_fixes_accepted", min_fixes_accepted);
+  RequirePositive("kidnap_recovery_s", kidnap_recovery_s);
 }
 
 void OutputConfig::Validate() const {
@@ -100,6 +151,16 @@ void Scenario::Validate() const {
 
   Nested("expect", [&] { expect.Validate(); });
   Nested("output", [&] { output.Validate(); });
+  ValidateSensing(*this);
+  Nested("render", [&] { render.Validate(); });
+  for (std::size_t i = 0; i < render.snapshots_s.size(); ++i) {
+    if (render.snapshots_s[i] > duration_s) {
+      const std::string field = "render.snapshots[" + std::to_string(i) + "]";
+      throw ValidationError(field, field + ": " + detail::FormatValue(render.snapshots_s[i]) +
+                                       " is after the end of the run (duration_s " +
+                                       detail::FormatValue(duration_s) + ")");
+    }
+  }
   const double physics_hz = 1.0 / physics.step_s;
   if (output.sample_hz > physics_hz * (1.0 + 1e-12)) {
     throw ValidationError("output.sample_hz",

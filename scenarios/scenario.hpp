@@ -9,8 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "localization/beacon_localizer.hpp"
 #include "localization/geometry.hpp"
 #include "robot/robot_params.hpp"
+#include "scenarios/render_config.hpp"
+#include "sensor/sensor_params.hpp"
 #include "sim/world_config.hpp"
 
 namespace totalsim::scenarios {
@@ -20,6 +23,12 @@ struct ExpectConfig {
   std::optional<double> position_rmse_m;         ///< estimate vs truth over the run (m); > 0
   std::optional<double> heading_rmse_deg;        ///< estimate vs truth over the run (deg); > 0
   std::optional<double> final_waypoint_error_m;  ///< true distance to the last waypoint at the end (m); > 0
+  std::optional<double> final_position_error_m;  ///< estimate vs truth at the last sample (m); > 0
+  std::optional<double> final_heading_error_deg;  ///< estimate vs truth at the end (deg); > 0
+  std::optional<double> fix_position_rmse_m;      ///< raw ToTal fixes vs truth (m); > 0
+  std::optional<double> fix_heading_rmse_deg;     ///< raw ToTal fixes vs truth (deg); > 0
+  std::optional<double> min_fixes_accepted;       ///< at least this many fixes fused; > 0
+  std::optional<double> kidnap_recovery_s;        ///< time to recover from the kidnap (s); > 0
   void Validate() const;
 };
 
@@ -27,6 +36,13 @@ struct ExpectConfig {
 struct OutputConfig {
   double sample_hz = 100.0;  ///< trajectory.csv / *.tum rows per simulated second; (0, physics rate]
   void Validate() const;
+};
+
+/// A kidnapped robot (`kidnap:`): at t_s the true robot is moved to `to_W` at rest. The
+/// odometry is not told; the sensor restarts its scan (a pass under way is dropped).
+struct KidnapConfig {
+  double t_s = 0.0;  ///< when (s); (0, duration_s)
+  Pose2 to_W;        ///< where to, in W; inside the arena
 };
 
 struct Scenario {
@@ -41,6 +57,16 @@ struct Scenario {
   robot::ControllerParams controller;
   ExpectConfig expect;
   OutputConfig output;
+  /// The rotating beacon sensor (`sensor:`); absent: no sensor, the estimate is the odometry.
+  std::optional<sensor::SensorParams> sensor;
+  /// The beacon localizer fed by the sensor (`localization:`); used only with a sensor.
+  /// initial_pose_W is overwritten with start_W by the run.
+  localization::LocalizerParams localization;
+  /// localization.bearing_noise_std when the file gives it (rad); absent: derived from the
+  /// sensor by AssumedBearingNoiseStd().
+  std::optional<double> localization_bearing_noise_std;
+  std::optional<KidnapConfig> kidnap;
+  RenderConfig render;  ///< pictures of the run (`render:`); times within duration_s
 
   /// Validates every part and the cross-field rules (unique beacon ids, at least three beacons,
   /// start and waypoints inside the arena, sample rate not above the physics rate).

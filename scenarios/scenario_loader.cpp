@@ -459,15 +459,173 @@ void LoadController(const Context& ctx, const YAML::Node& node, const std::strin
 
 void LoadExpect(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
   const MapIn in(ctx, node, path,
-                 {"position_rmse_m", "heading_rmse_deg", "final_waypoint_error_m"});
+                 {"position_rmse_m", "heading_rmse_deg", "final_waypoint_error_m",
+                  "final_position_error_m", "final_heading_error_deg", "fix_position_rmse_m",
+                  "fix_heading_rmse_deg", "min_fixes_accepted", "kidnap_recovery_s"});
   in.OptionalNumber("position_rmse_m", s.expect.position_rmse_m);
   in.OptionalNumber("heading_rmse_deg", s.expect.heading_rmse_deg);
   in.OptionalNumber("final_waypoint_error_m", s.expect.final_waypoint_error_m);
+  in.OptionalNumber("final_position_error_m", s.expect.final_position_error_m);
+  in.OptionalNumber("final_heading_error_deg", s.expect.final_heading_error_deg);
+  in.OptionalNumber("fix_position_rmse_m", s.expect.fix_position_rmse_m);
+  in.OptionalNumber("fix_heading_rmse_deg", s.expect.fix_heading_rmse_deg);
+  in.OptionalNumber("min_fixes_accepted", s.expect.min_fixes_accepted);
+  in.OptionalNumber("kidnap_recovery_s", s.expect.kidnap_recovery_s);
+}
+
+void LoadSensor(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path,
+                 {"enabled", "rotation_hz", "direction", "rays_per_rev", "encoder_ticks_per_rev",
+                  "angle_noise_std_deg", "max_range_m", "height_m", "x_m", "y_m",
+                  "miss_probability", "initial_angle_deg"});
+  bool enabled = true;
+  in.Bool("enabled", enabled);
+  sensor::SensorParams p;
+  in.Number("rotation_hz", p.rotation_hz);
+  if (auto d = in.Get("direction")) {
+    p.direction = ReadEnum<sensor::TurretDirection>(
+        ctx, *d, in.PathOf("direction"),
+        {{"ccw", sensor::TurretDirection::kCcw}, {"cw", sensor::TurretDirection::kCw}});
+  }
+  in.Integer("rays_per_rev", p.rays_per_rev);
+  in.Integer("encoder_ticks_per_rev", p.encoder_ticks_per_rev);
+  in.Number("angle_noise_std_deg", p.angle_noise_std_deg);
+  in.Number("max_range_m", p.max_range_m);
+  in.Number("height_m", p.height_m);
+  in.Number("x_m", p.x_m);
+  in.Number("y_m", p.y_m);
+  in.Number("miss_probability", p.miss_probability);
+  in.Number("initial_angle_deg", p.initial_angle_deg);
+  if (enabled) {
+    s.sensor = p;
+  } else {
+    s.sensor.reset();
+  }
+}
+
+void LoadLocalization(const Context& ctx, const YAML::Node& node, const std::string& path,
+                      Scenario& s) {
+  using localization::FusionMode;
+  using localization::TripletSelection;
+  const MapIn in(ctx, node, path,
+                 {"fusion", "max_inv_abs_d", "innovation_gate_chi2", "bearing_noise_std_deg",
+                  "bearing_reuse_inflation", "fix_position_std_floor", "fix_heading_std_floor",
+                  "max_bearing_age_s", "rolling_scan_compensation", "triplet_selection",
+                  "odometry_noise", "initial_pose_known", "initial_position_std",
+                  "initial_heading_std", "reinit_after_rejections", "odometry_buffer_capacity"});
+  localization::LocalizerParams& l = s.localization;
+  if (auto f = in.Get("fusion")) {
+    l.fusion = ReadEnum<FusionMode>(ctx, *f, in.PathOf("fusion"),
+                                    {{"ekf", FusionMode::kEkf},
+                                     {"total_only", FusionMode::kTotalOnly},
+                                     {"odometry_only", FusionMode::kOdometryOnly}});
+  }
+  in.Number("max_inv_abs_d", l.max_inv_abs_d);
+  in.Number("innovation_gate_chi2", l.innovation_gate_chi2);
+  if (auto n = in.Get("bearing_noise_std_deg")) {
+    s.localization_bearing_noise_std =
+        DegToRad(ReadDouble(ctx, *n, in.PathOf("bearing_noise_std_deg")));
+  }
+  in.Number("bearing_reuse_inflation", l.bearing_reuse_inflation);
+  in.Number("fix_position_std_floor", l.fix_position_std_floor);
+  in.Number("fix_heading_std_floor", l.fix_heading_std_floor);
+  in.Number("max_bearing_age_s", l.max_bearing_age_s);
+  in.Bool("rolling_scan_compensation", l.rolling_scan_compensation);
+  if (auto t = in.Get("triplet_selection")) {
+    l.triplet_selection =
+        ReadEnum<TripletSelection>(ctx, *t, in.PathOf("triplet_selection"),
+                                   {{"min_inv_abs_d", TripletSelection::kMinInvAbsD},
+                                    {"most_recent", TripletSelection::kMostRecent}});
+  }
+  if (auto o = in.Get("odometry_noise")) {
+    const MapIn on(
+        ctx, *o, in.PathOf("odometry_noise"),
+        {"position_var_per_m", "position_var_per_rad", "heading_var_per_m", "heading_var_per_rad"});
+    on.Number("position_var_per_m", l.odometry_noise.position_var_per_m);
+    on.Number("position_var_per_rad", l.odometry_noise.position_var_per_rad);
+    on.Number("heading_var_per_m", l.odometry_noise.heading_var_per_m);
+    on.Number("heading_var_per_rad", l.odometry_noise.heading_var_per_rad);
+  }
+  in.Bool("initial_pose_known", l.initial_pose_known);
+  in.Number("initial_position_std", l.initial_position_std);
+  in.Number("initial_heading_std", l.initial_heading_std);
+  in.Integer("reinit_after_rejections", l.reinit_after_rejections);
+  in.Integer("odometry_buffer_capacity", l.odometry_buffer_capacity);
+}
+
+void LoadKidnap(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path, {"t_s", "x", "y", "theta_deg"});
+  KidnapConfig k;
+  k.t_s = ReadDouble(ctx, in.Require("t_s"), in.PathOf("t_s"));
+  k.to_W.p.x() = ReadDouble(ctx, in.Require("x"), in.PathOf("x"));
+  k.to_W.p.y() = ReadDouble(ctx, in.Require("y"), in.PathOf("y"));
+  in.AngleDeg("theta_deg", k.to_W.theta);
+  s.kidnap = k;
 }
 
 void LoadOutput(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
   const MapIn in(ctx, node, path, {"sample_hz"});
   in.Number("sample_hz", s.output.sample_hz);
+}
+
+void LoadRender(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  const MapIn in(ctx, node, path,
+                 {"snapshots", "every_s", "frames", "width", "height", "view", "overlays"});
+  RenderConfig& r = s.render;
+  if (auto list = in.Get("snapshots")) {
+    const std::string list_path = in.PathOf("snapshots");
+    RequireList(ctx, *list, list_path);
+    r.snapshots_s.clear();
+    r.snapshot_at_end = false;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const YAML::Node item = (*list)[i];
+      if (item.IsScalar() && item.Scalar() == "end") {
+        r.snapshot_at_end = true;
+      } else if (double t = 0.0; YAML::convert<double>::decode(item, t)) {
+        r.snapshots_s.push_back(t);
+      } else {
+        ctx.Fail(Indexed(list_path, i),
+                 "expected a time in seconds or the word end, got " + Describe(item));
+      }
+    }
+  }
+  in.Number("every_s", r.every_s);
+  if (auto frames = in.Get("frames")) {
+    const MapIn f(ctx, *frames, in.PathOf("frames"), {"every_s"});
+    f.Number("every_s", r.frames_every_s);
+  }
+  in.Integer("width", r.width);
+  in.Integer("height", r.height);
+  if (auto v = in.Get("view")) {
+    r.view = ReadEnum<RenderView>(ctx, *v, in.PathOf("view"),
+                                  {{"top", RenderView::kTop},
+                                   {"perspective", RenderView::kPerspective},
+                                   {"both", RenderView::kBoth}});
+  }
+  if (auto list = in.Get("overlays")) {
+    const std::string list_path = in.PathOf("overlays");
+    RenderOverlays& o = r.overlays;
+    const std::pair<const char*, bool*> names[] = {
+        {"grid", &o.grid},
+        {"legend", &o.legend},
+        {"beacon_labels", &o.beacon_labels},
+        {"critic_circle", &o.critic_circle},
+        {"sensor_ray", &o.sensor_ray},
+        {"rejected_fixes", &o.rejected_fixes},
+        {"scale_bar", &o.scale_bar},
+        {"axis_labels", &o.axis_labels}};
+    for (const auto& [name, flag] : names) *flag = false;
+    if (!list->IsNull()) RequireList(ctx, *list, list_path);
+    for (std::size_t i = 0; list->IsSequence() && i < list->size(); ++i) {
+      std::string allowed;
+      bool found = false;
+      for (const auto& [name, flag] : names) {
+        allowed += (allowed.empty() ? "" : ", ") + std::string(name);
+        if ((*list)[i].IsScalar() && (*list)[i].Scalar() == name) *flag = found = true;
+      }
+      if (!found) ctx.Fail(Indexed(list_path, i), Describe((*list)[i]) + " is not one of " + allowed);
+    }
+  }
 }
 
 /// A top-level section of the file. Adding a section (sensor:, localization:, render:) is one
@@ -482,7 +640,9 @@ constexpr Section kSections[] = {
     {"physics", false, LoadPhysics},      {"arena", false, LoadArena},
     {"beacons", true, LoadBeacons},       {"robot", false, LoadRobot},
     {"controller", true, LoadController}, {"expect", false, LoadExpect},
-    {"output", false, LoadOutput},
+    {"output", false, LoadOutput},        {"render", false, LoadRender},
+    {"sensor", false, LoadSensor},        {"localization", false, LoadLocalization},
+    {"kidnap", false, LoadKidnap},
 };
 
 void LoadTop(const Context& ctx, const YAML::Node& root, Scenario& s) {
@@ -562,7 +722,8 @@ std::string ToYamlPath(const std::string& field_path) {
       {"p_W", "position"},
       {"waypoints_W", "waypoints"},
       {"yaw_rad", "yaw_deg"},
-      {"start_W", "start"}};
+      {"start_W", "start"},
+      {"bearing_noise_std", "bearing_noise_std_deg"}};
   const auto segments = ParsePath(field_path);
   if (!segments) return field_path;
   std::string out;
@@ -621,9 +782,11 @@ Override ParseOverride(std::string_view assignment) {
   return {std::string(assignment.substr(0, eq)), std::string(assignment.substr(eq + 1))};
 }
 
-Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
-                            const std::vector<Override>& overrides) {
-  Context ctx(source_name, overrides);
+namespace {
+
+/// Parses the text, checks its overall shape, records the key marks and applies the overrides.
+YAML::Node ParseTree(Context& ctx, std::string_view yaml, const std::string& source_name,
+                     const std::vector<Override>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml));
@@ -640,6 +803,30 @@ Scenario LoadScenarioString(std::string_view yaml, const std::string& source_nam
   }
   ctx.RecordMarks(root, "");
   for (const Override& o : overrides) ApplyOverride(ctx, root, o);
+  return root;
+}
+
+std::string ReadScenarioText(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw ScenarioError("", path.string() + ": no such scenario file");
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ScenarioError("", path.string() + ": is a directory, not a scenario file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw ScenarioError("", path.string() + ": cannot read the file");
+  return text.str();
+}
+
+}  // namespace
+
+Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
+                            const std::vector<Override>& overrides) {
+  Context ctx(source_name, overrides);
+  const YAML::Node root = ParseTree(ctx, yaml, source_name, overrides);
 
   Scenario scenario;
   LoadTop(ctx, root, scenario);
@@ -654,18 +841,18 @@ Scenario LoadScenarioString(std::string_view yaml, const std::string& source_nam
 
 Scenario LoadScenarioFile(const std::filesystem::path& path,
                           const std::vector<Override>& overrides) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    throw ScenarioError("", path.string() + ": no such scenario file");
-  }
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ScenarioError("", path.string() + ": is a directory, not a scenario file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw ScenarioError("", path.string() + ": cannot read the file");
-  return LoadScenarioString(text.str(), path.string(), overrides);
+  return LoadScenarioString(ReadScenarioText(path), path.string(), overrides);
+}
+
+std::string EffectiveScenarioYaml(const std::filesystem::path& path,
+                                  const std::vector<Override>& overrides) {
+  const std::string text = ReadScenarioText(path);
+  LoadScenarioString(text, path.string(), overrides);  // the same checks as a run
+  Context ctx(path.string(), overrides);
+  const YAML::Node root = ParseTree(ctx, text, path.string(), overrides);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace totalsim::scenarios

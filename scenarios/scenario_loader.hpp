@@ -48,6 +48,12 @@ Override ParseOverride(std::string_view assignment);
 Scenario LoadScenarioFile(const std::filesystem::path& path,
                           const std::vector<Override>& overrides = {});
 
+/// The scenario file at path with the overrides applied, as YAML text that loads back into the
+/// same Scenario (comments and formatting are not kept). Throws ScenarioError like
+/// LoadScenarioFile, whose checks it runs.
+std::string EffectiveScenarioYaml(const std::filesystem::path& path,
+                                  const std::vector<Override>& overrides = {});
+
 /// As LoadScenarioFile, from YAML text; source_name stands for the file name in messages.
 Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
                             const std::vector<Override>& overrides = {});

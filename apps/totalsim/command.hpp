@@ -23,5 +23,8 @@ struct Command {
 Command AddTriangulateCommand(CLI::App& root);
 Command AddRunCommand(CLI::App& root);
 Command AddErrormapCommand(CLI::App& root);
+Command AddRenderCommand(CLI::App& root);
+Command AddSweepCommand(CLI::App& root);
+Command AddMergeCommand(CLI::App& root);
 
 }  // namespace totalsim::app

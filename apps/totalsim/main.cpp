@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   commands.push_back(AddTriangulateCommand(root));
   commands.push_back(AddRunCommand(root));
   commands.push_back(AddErrormapCommand(root));
+  commands.push_back(AddRenderCommand(root));
+  commands.push_back(AddSweepCommand(root));
+  commands.push_back(AddMergeCommand(root));
 
   try {
     root.parse(argc, argv);

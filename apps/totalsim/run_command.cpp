@@ -1,5 +1,6 @@
-// `totalsim run SCENARIO.yaml --out DIR [--seed N] [--set key.path=value ...]`: loads a
-// scenario, simulates it and writes the run directory (see scenarios/README.md).
+// `totalsim run SCENARIO.yaml --out DIR [--seed N] [--set key.path=value ...] [--no-render]
+// [--frames [--fps F]] [--video OUT.mp4]`: loads a scenario, simulates it and writes the run
+// directory (see scenarios/README.md), with the render: section's pictures.
 #include <unistd.h>
 
 #include <charconv>
@@ -12,12 +13,16 @@
 #include <vector>
 
 #include "apps/totalsim/command.hpp"
+#include "apps/totalsim/render_observer.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/runner.hpp"
 #include "scenarios/scenario_loader.hpp"
 
 namespace totalsim::app {
 namespace {
+
+/// Frames per simulated second of --frames when --fps is not given.
+constexpr double kDefaultFramesPerSimSecond = 10.0;
 
 struct RunArgs {
   std::string scenario_file;
@@ -27,13 +32,22 @@ struct RunArgs {
   bool quiet = false;
   bool progress = false;
   bool no_progress = false;
+  bool no_render = false;
+  bool frames = false;
+  std::optional<double> fps;
+  std::string video;
 };
 
 int Run(const RunArgs& args) {
   using namespace totalsim::scenarios;
+  if (!args.video.empty() && !FfmpegOnPath()) {
+    std::cerr << "totalsim run: error: --video " << args.video
+              << ": ffmpeg is not on PATH (install it, or use --frames alone)\n";
+    return kExitUsage;
+  }
   Scenario scenario;
+  std::vector<Override> overrides;
   try {
-    std::vector<Override> overrides;
     for (const std::string& assignment : args.overrides) {
       overrides.push_back(ParseOverride(assignment));
     }
@@ -51,6 +65,17 @@ int Run(const RunArgs& args) {
       return kExitUsage;
     }
   }
+  std::string effective_yaml;
+  try {
+    std::vector<Override> resolved = overrides;
+    resolved.push_back({"seed", std::to_string(scenario.seed)});
+    effective_yaml = "# The effective scenario of this run: " + args.scenario_file +
+                     " after --set and --seed.\n" +
+                     EffectiveScenarioYaml(args.scenario_file, resolved);
+  } catch (const ScenarioError& e) {
+    std::cerr << "totalsim run: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
 
   RunOptions options;
   options.out_dir = args.out_dir;
@@ -58,9 +83,28 @@ int Run(const RunArgs& args) {
   const bool terminal = ::isatty(::fileno(stderr)) != 0;
   options.progress = !args.quiet && !args.no_progress && (args.progress || terminal);
 
+  PicturePlan plan = PicturePlan::FromScenario(scenario, args.out_dir);
+  if (args.frames || !args.video.empty()) {
+    plan.frames_every_s = 1.0 / args.fps.value_or(kDefaultFramesPerSimSecond);
+  } else if (args.fps) {
+    plan.frames_every_s = 1.0 / *args.fps;
+  }
+  std::optional<RenderObserver> renderer;
+  if (!args.no_render) {
+    renderer.emplace(plan);
+    options.observers.push_back(&*renderer);
+  }
+
   RunSummary summary;
   try {
     summary = RunScenario(scenario, options);
+    AtomicFile yaml(std::filesystem::path(args.out_dir) / "scenario.yaml");
+    yaml.Write(effective_yaml);
+    yaml.Commit();
+    if (!args.video.empty() && renderer) {
+      AssembleVideo(std::filesystem::path(args.out_dir) / "frames", 1.0 / plan.frames_every_s,
+                    args.video);
+    }
   } catch (const OutputError& e) {
     std::cerr << "totalsim run: error: " << e.what() << "\n";
     return kExitUsage;
@@ -76,6 +120,11 @@ int Run(const RunArgs& args) {
     for (const std::string& failure : summary.failures)
       std::printf("  failed: %s\n", failure.c_str());
     std::printf("  wrote %s\n", args.out_dir.c_str());
+    if (renderer && renderer->pictures() && !renderer->pictures()->written().empty()) {
+      const RunPictures& pictures = *renderer->pictures();
+      std::printf("  drew %zu picture(s) in %.0f ms\n", pictures.written().size(),
+                  1e3 * pictures.render_wall_s());
+    }
   }
   return summary.pass ? kExitOk : kExitCheckFailed;
 }
@@ -105,6 +154,21 @@ Command AddRunCommand(CLI::App& root) {
                                      "Show the progress bar even when stderr is not a terminal");
   app.add_flag("--no-progress", args->no_progress, "Never show the progress bar")
       ->excludes(progress);
+  const auto no_render = app.add_flag(
+      "--no-render", args->no_render,
+      "Draw no pictures (the render: section's snapshots and frames); the run is the same");
+  app.add_flag("--frames", args->frames,
+               "Also write DIR/frames/frame_00000.png ... (see --fps)")
+      ->excludes(no_render);
+  app.add_option("--fps", args->fps,
+                 "Frames per simulated second of --frames (default 10; the video plays at this "
+                 "rate, i.e. in real time)")
+      ->check(CLI::Range(1e-3, 1000.0))
+      ->excludes(no_render);
+  app.add_option("--video", args->video,
+                 "Assemble the frames into this H.264 file with ffmpeg (implies --frames; exit 2 "
+                 "before any work when ffmpeg is not on PATH)")
+      ->excludes(no_render);
   command.run = [args] { return Run(*args); };
   return command;
 }

@@ -1,5 +1,8 @@
 // Real-time factor of the default scenario: a 60 s run of scenarios/square_loop.yaml at a
-// 1 kHz physics step, one thread, no rendering. Goal: >= 100x real time.
+// 1 kHz physics step, one thread, no rendering. It is the closed loop: the beacon sensor at
+// 10 Hz with 3600 rays per revolution (36 000 ray casts per simulated second) feeding the
+// beacon localizer, the controller steering on its estimate. Goal: >= 50x real time.
+// BM_SquareLoop60sNoSensor is the same run without the sensor: the cost of the rest.
 //
 //   build/h4/bench/scenarios/bench_scenarios
 //
@@ -46,6 +49,23 @@ void BM_SquareLoop60s(benchmark::State& state) {
   Report(state, sim_s, steps);
 }
 BENCHMARK(BM_SquareLoop60s)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+
+/// The same run without the sensor and localizer (the estimate is the odometry).
+void BM_SquareLoop60sNoSensor(benchmark::State& state) {
+  Scenario scenario = DefaultScenario();
+  scenario.sensor.reset();
+  scenario.expect = {};  // the fix criteria need a sensor
+  double sim_s = 0.0;
+  double steps = 0.0;
+  for (auto _ : state) {
+    const RunSummary summary = RunScenario(scenario);
+    benchmark::DoNotOptimize(summary.final_state_hash);
+    sim_s += summary.sim_time_s;
+    steps += static_cast<double>(summary.steps);
+  }
+  Report(state, sim_s, steps);
+}
+BENCHMARK(BM_SquareLoop60sNoSensor)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 /// The same run writing the run directory (trajectory.csv, three TUM files, summary.json).
 void BM_SquareLoop60sWithOutput(benchmark::State& state) {

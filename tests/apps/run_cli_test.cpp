@@ -201,8 +201,10 @@ TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
 
   std::set<std::string> names;
   for (const auto& entry : fs::directory_iterator(out)) names.insert(entry.path().filename());
+  // scenario.yaml and the default render: snapshot at the end (render_cli_test covers them).
   EXPECT_EQ(names, (std::set<std::string>{"trajectory.csv", "true.tum", "estimate.tum",
-                                          "odometry.tum", "summary.json"}))
+                                          "odometry.tum", "summary.json", "scenario.yaml",
+                                          "snapshot_002.000s.png"}))
       << "and no temporary file left behind";
 
   std::ifstream csv(out / "trajectory.csv");
@@ -210,12 +212,13 @@ TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
   std::getline(csv, line);
   EXPECT_EQ(line,
             "t,x_true,y_true,theta_true,x_est,y_est,theta_est,x_odom,y_odom,theta_odom,ticks_left,"
-            "ticks_right");
+            "ticks_right,inv_abs_d,fix_accepted")
+      << "the standard columns, then the closed loop's (square_loop has a sensor)";
   int rows = 0;
   double last_t = -1.0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
     last_t = std::stod(line.substr(0, line.find(',')));
   }
   EXPECT_EQ(rows, 2 * 100 + 1) << "duration_s * sample_hz rows, plus one at t = 0";

@@ -24,6 +24,7 @@ Scenario ShortDefault(double duration_s = 2.0) {
   Scenario s = LoadScenarioFile(fs::path(TOTALSIM_SOURCE_DIR) / "scenarios/square_loop.yaml");
   s.duration_s = duration_s;
   s.expect = {};
+  s.sensor.reset();  // the bare loop, without the built-in sensor + localizer plug-in
   return s;
 }
 

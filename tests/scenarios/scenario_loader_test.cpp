@@ -58,7 +58,10 @@ TEST(ScenarioLoaderTest, DefaultScenarioHasTheDocumentedValues) {
   EXPECT_EQ(s.start_W.p, Eigen::Vector2d(0.0, -1.0));
   ASSERT_EQ(s.controller.waypoints_W.size(), 4u);
   EXPECT_EQ(s.controller.waypoints_W[2], Eigen::Vector2d(-1.0, 1.0));
-  EXPECT_EQ(s.controller.feedback, robot::FeedbackSource::kOdometry);
+  EXPECT_EQ(s.controller.feedback, robot::FeedbackSource::kEstimate);
+  ASSERT_TRUE(s.sensor.has_value());
+  EXPECT_EQ(s.sensor->rotation_hz, 10.0);
+  EXPECT_EQ(s.sensor->rays_per_rev, 3600);
   EXPECT_EQ(s.expect.position_rmse_m, 0.05);
   EXPECT_EQ(s.output.sample_hz, 100.0);
 }

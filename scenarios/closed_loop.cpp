@@ -1,0 +1,249 @@
+#include "scenarios/closed_loop.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "localization/beacon_localizer.hpp"
+#include "scenarios/seeds.hpp"
+#include "sensor/beacon_sensor.hpp"
+
+namespace totalsim::scenarios {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// True poses kept for evaluating fixes: 512 steps (0.5 s at 1 kHz) cover the span of a pass
+/// and the time a detection can lie before the step that reports it.
+constexpr std::size_t kTruthHistory = 512;
+
+/// Errors of a set of poses against the truth: RMSE, max, and the spread (standard deviation of
+/// the error about its mean; for a robot at rest, the spread of the fixes themselves).
+class FixErrorStats {
+ public:
+  void Add(const Pose2& fix, const Pose2& truth) {
+    const Eigen::Vector2d e = fix.p - truth.p;
+    const double h = WrapToPi(fix.theta - truth.theta);
+    ++n_;
+    sum_sq_pos_ += e.squaredNorm();
+    max_pos_ = std::max(max_pos_, e.norm());
+    sum_sq_head_ += h * h;
+    max_head_ = std::max(max_head_, std::abs(h));
+    sum_e_ += e;
+    sum_h_ += h;
+  }
+  long count() const { return n_; }
+  double position_rmse() const { return n_ ? std::sqrt(sum_sq_pos_ / n_) : kNaN; }
+  double position_max() const { return n_ ? max_pos_ : kNaN; }
+  double heading_rmse() const { return n_ ? std::sqrt(sum_sq_head_ / n_) : kNaN; }
+  double heading_max() const { return n_ ? max_head_ : kNaN; }
+  double position_spread() const {
+    if (n_ < 2) return kNaN;
+    const Eigen::Vector2d mean = sum_e_ / n_;
+    return std::sqrt(std::max(0.0, sum_sq_pos_ / n_ - mean.squaredNorm()));
+  }
+  double heading_spread() const {
+    if (n_ < 2) return kNaN;
+    const double mean = sum_h_ / n_;
+    return std::sqrt(std::max(0.0, sum_sq_head_ / n_ - mean * mean));
+  }
+
+ private:
+  long n_ = 0;
+  double sum_sq_pos_ = 0.0, max_pos_ = 0.0, sum_sq_head_ = 0.0, max_head_ = 0.0;
+  Eigen::Vector2d sum_e_ = Eigen::Vector2d::Zero();
+  double sum_h_ = 0.0;
+};
+
+void Fail(RunSummary& summary, const char* name, double actual, const char* op, double limit) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%s %.4g %s %.4g", name, actual, op, limit);
+  summary.failures.emplace_back(line);
+  summary.pass = false;
+}
+
+/// Passes when actual <= limit; a NaN actual fails.
+void CheckAtMost(RunSummary& summary, const char* name, double actual,
+                 const std::optional<double>& limit) {
+  if (limit && !(actual <= *limit)) Fail(summary, name, actual, ">", *limit);
+}
+
+/// Moves the true robot at KidnapStep(); nothing else is told.
+class KidnapObserver final : public RunObserver {
+ public:
+  explicit KidnapObserver(const Scenario& scenario)
+      : step_(KidnapStep(scenario)), to_W_(scenario.kidnap->to_W) {}
+  void OnStep(RunState& state) override {
+    if (state.step != step_) return;
+    state.robot.Teleport(to_W_);
+    state.X_WB_true = state.robot.TruePose();
+  }
+
+ private:
+  std::int64_t step_;
+  Pose2 to_W_;
+};
+
+localization::BeaconMap MapOf(const Scenario& scenario) {
+  localization::BeaconMap map;
+  for (const sim::BeaconConfig& b : scenario.beacons) map.emplace(b.id, b.p_W);
+  return map;
+}
+
+class ClosedLoopObserver final : public RunObserver {
+ public:
+  explicit ClosedLoopObserver(const Scenario& scenario)
+      : sensor_(*scenario.sensor, StreamSeed(scenario.seed, Stream::kSensor)),
+        localizer_(MapOf(scenario), EffectiveLocalizerParams(scenario)),
+        truth_(kTruthHistory),
+        kidnap_step_(KidnapStep(scenario)),
+        source_(localization::ToString(scenario.localization.fusion)) {}
+
+  void OnStart(RunState& state) override {
+    truth_.Push(state.t_s, state.X_WB_true);
+    localizer_.AddOdometry(state.t_s, state.X_WB_odom);
+    // The sensor's first call only primes it (a ray exactly at t = 0); no detection yet.
+    Ingest(state, sensor_.Update(state.world, state.t_s, state.X_WB_true));
+    Publish(state);
+  }
+
+  void OnStep(RunState& state) override {
+    if (state.step == kidnap_step_) {
+      sensor_.Reset();
+      truth_ = localization::OdometryBuffer(kTruthHistory);
+    }
+    truth_.Push(state.t_s, state.X_WB_true);
+    localizer_.AddOdometry(state.t_s, state.X_WB_odom);
+    Ingest(state, sensor_.Update(state.world, state.t_s, state.X_WB_true));
+    Publish(state);
+  }
+
+  std::vector<std::string> ExtraColumns() const override { return {"inv_abs_d", "fix_accepted"}; }
+
+  void OnSample(const RunState& state, std::vector<double>& values) override {
+    const auto& fix = localizer_.last_fix();
+    values.push_back(fix ? fix->result.inv_abs_d : kNaN);
+    values.push_back(fix && fix->accepted() ? 1.0 : 0.0);
+    if (kidnap_step_ >= 0 && state.step >= kidnap_step_) {
+      const double e_pos = (state.X_WB_est.p - state.X_WB_true.p).norm();
+      const double e_head =
+          RadToDeg(std::abs(WrapToPi(state.X_WB_est.theta - state.X_WB_true.theta)));
+      if (!(e_pos <= kRecoveredPositionM && e_head <= kRecoveredHeadingDeg)) {
+        last_off_track_t_s_ = state.t_s;
+        off_track_at_last_sample_ = true;
+      } else {
+        off_track_at_last_sample_ = false;
+      }
+    }
+  }
+
+  void OnFinish(const RunState& state, RunSummary& summary) override {
+    const localization::LocalizerCounters& c = localizer_.counters();
+    nlohmann::json& x = summary.extra;
+    x["fixes_total"] = c.fixes_total;
+    x["fixes_accepted"] = c.fixes_accepted;
+    x["fixes_rejected"] = c.fixes_rejected;
+    x["fixes_not_fused"] = c.fixes_not_fused;
+    x["fixes_rejected_by"] = {{"status", c.rejected_status},
+                              {"inv_abs_d", c.rejected_inv_abs_d},
+                              {"innovation", c.rejected_innovation},
+                              {"numerical", c.rejected_numerical}};
+    x["reinitializations"] = c.reinitializations;
+    x["detections"] = sensor_.detections_reported();
+    x["detections_missed"] = sensor_.passes_missed();
+    x["detections_without_triplet"] = c.detections_without_triplet;
+    x["rays_cast"] = sensor_.rays_cast();
+    x["assumed_bearing_noise_std_deg"] = RadToDeg(localizer_.params().bearing_noise_std);
+    x["estimate_initialized"] = localizer_.estimate().initialized;
+    x["fix_count_evaluated"] = fix_errors_.count();
+    x["fix_position_rmse_m"] = fix_errors_.position_rmse();
+    x["fix_position_max_m"] = fix_errors_.position_max();
+    x["fix_heading_rmse_deg"] = RadToDeg(fix_errors_.heading_rmse());
+    x["fix_heading_max_deg"] = RadToDeg(fix_errors_.heading_max());
+    x["fix_position_spread_m"] = fix_errors_.position_spread();
+    x["fix_heading_spread_deg"] = RadToDeg(fix_errors_.heading_spread());
+
+    const ExpectConfig& expect = state.scenario.expect;
+    CheckAtMost(summary, "fix_position_rmse_m", fix_errors_.position_rmse(),
+                expect.fix_position_rmse_m);
+    CheckAtMost(summary, "fix_heading_rmse_deg", RadToDeg(fix_errors_.heading_rmse()),
+                expect.fix_heading_rmse_deg);
+    if (expect.min_fixes_accepted &&
+        !(static_cast<double>(c.fixes_accepted) >= *expect.min_fixes_accepted)) {
+      Fail(summary, "fixes_accepted", static_cast<double>(c.fixes_accepted), "<",
+           *expect.min_fixes_accepted);
+    }
+    if (kidnap_step_ >= 0) {
+      const double kidnap_t_s = static_cast<double>(kidnap_step_) * state.world.step_s();
+      double recovery_s = kNaN;  // still off track at the end: never recovered
+      if (!off_track_at_last_sample_) {
+        recovery_s = last_off_track_t_s_ ? *last_off_track_t_s_ - kidnap_t_s : 0.0;
+      }
+      x["kidnap_t_s"] = kidnap_t_s;
+      x["kidnap_recovery_s"] = recovery_s;
+      CheckAtMost(summary, "kidnap_recovery_s", recovery_s, expect.kidnap_recovery_s);
+    }
+  }
+
+ private:
+  void Ingest(const RunState& state, std::span<const localization::BeaconDetection> detections) {
+    (void)state;
+    for (const localization::BeaconDetection& d : detections) {
+      const std::optional<localization::FixRecord> fix = localizer_.AddDetection(d);
+      if (!fix || !fix->result.ok()) continue;
+      const std::optional<Pose2> truth = truth_.At(fix->t_s);
+      if (!truth) continue;  // older than the truth history (only right after a kidnap)
+      fix_errors_.Add({fix->result.p_WB, fix->result.theta_WB}, *truth);
+    }
+  }
+
+  void Publish(RunState& state) const {
+    state.X_WB_est = localizer_.estimate().X_WB;
+    state.estimate_source = source_;
+  }
+
+  sensor::BeaconSensor sensor_;
+  localization::BeaconLocalizer localizer_;
+  localization::OdometryBuffer truth_;
+  std::int64_t kidnap_step_;
+  std::string source_;
+  FixErrorStats fix_errors_;
+  std::optional<double> last_off_track_t_s_;
+  bool off_track_at_last_sample_ = false;
+};
+
+}  // namespace
+
+double AssumedBearingNoiseStd(const sensor::SensorParams& p) {
+  const double noise = DegToRad(p.angle_noise_std_deg);
+  const double encoder_step = kTwoPi / p.encoder_ticks_per_rev;
+  const double ray_step = kTwoPi / p.rays_per_rev;
+  return std::sqrt(noise * noise + (encoder_step * encoder_step + ray_step * ray_step) / 12.0);
+}
+
+localization::LocalizerParams EffectiveLocalizerParams(const Scenario& scenario) {
+  localization::LocalizerParams params = scenario.localization;
+  params.initial_pose_W = scenario.start_W;
+  if (scenario.localization_bearing_noise_std) {
+    params.bearing_noise_std = *scenario.localization_bearing_noise_std;
+  } else if (scenario.sensor) {
+    params.bearing_noise_std = AssumedBearingNoiseStd(*scenario.sensor);
+  }
+  return params;
+}
+
+std::int64_t KidnapStep(const Scenario& scenario) {
+  if (!scenario.kidnap) return -1;
+  return std::max<std::int64_t>(1, std::llround(scenario.kidnap->t_s / scenario.physics.step_s));
+}
+
+std::vector<std::unique_ptr<RunObserver>> MakeScenarioObservers(const Scenario& scenario) {
+  std::vector<std::unique_ptr<RunObserver>> observers;
+  if (scenario.kidnap) observers.push_back(std::make_unique<KidnapObserver>(scenario));
+  if (scenario.sensor) observers.push_back(std::make_unique<ClosedLoopObserver>(scenario));
+  return observers;
+}
+
+}  // namespace totalsim::scenarios

@@ -1,0 +1,75 @@
+#pragma once
+/// The `render:` section of a scenario: which pictures `totalsim run` draws of the run
+/// (snapshots at given simulated times, a snapshot every N seconds, a numbered frame sequence),
+/// their size, camera and overlays. Plain data: scenarios/ does not depend on the renderer;
+/// apps/totalsim/render_observer.* turns it into render::RenderOptions.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "localization/validation.hpp"
+
+namespace totalsim::scenarios {
+
+/// The camera(s) of each picture.
+enum class RenderView {
+  kTop,          ///< orthographic, straight down (file snapshot_T.png)
+  kPerspective,  ///< 3-D overview (file snapshot_T.png)
+  kBoth,         ///< one of each (files snapshot_T_top.png and snapshot_T_perspective.png)
+};
+
+/// Optional parts of the picture; YAML `overlays:` lists the ones to draw (all by default).
+struct RenderOverlays {
+  bool grid = true;            ///< 1 m / 0.1 m floor grid
+  bool legend = true;          ///< legend in the side panel
+  bool beacon_labels = true;   ///< beacon ids
+  bool critic_circle = true;   ///< circle through the first three beacons
+  bool sensor_ray = true;      ///< the sensor's current ray (when a sensor publishes one)
+  bool rejected_fixes = true;  ///< fixes the localizer rejected (when it publishes them)
+  bool scale_bar = true;       ///< top view only
+  bool axis_labels = true;     ///< metre labels on the grid, top view only
+};
+
+struct RenderConfig {
+  /// Simulated times of single snapshots (s); each in [0, duration_s]. A snapshot is drawn at
+  /// the first trajectory sample at or after its time.
+  std::vector<double> snapshots_s;
+  /// Also a snapshot at the last sample of the run (YAML: the word `end` in `snapshots`).
+  bool snapshot_at_end = true;
+  /// A snapshot every every_s simulated seconds, starting at t = every_s (s); 0 = off; [0, 1e6].
+  double every_s = 0.0;
+  /// Frame sequence DIR/frames/frame_NNNNN.png, one frame every frames_every_s simulated
+  /// seconds starting at t = 0 (s); 0 = off (`totalsim run --frames` turns it on); [0, 1e6].
+  double frames_every_s = 0.0;
+  int width = 1280;  ///< picture width (px); [16, 8192]
+  int height = 960;  ///< picture height (px); [16, 8192]
+  RenderView view = RenderView::kTop;
+  RenderOverlays overlays;
+
+  /// Checks every field; the error names it, e.g. "width: 0 is out of range [16, 8192]".
+  void Validate() const {
+    for (std::size_t i = 0; i < snapshots_s.size(); ++i) {
+      RequireInRange("snapshots[" + std::to_string(i) + "]", snapshots_s[i], 0.0, 1e6);
+    }
+    RequireInRange("every_s", every_s, 0.0, 1e6);
+    RequireInRange("frames.every_s", frames_every_s, 0.0, 1e6);
+    RequireInRange("width", width, 16, 8192);
+    RequireInRange("height", height, 16, 8192);
+  }
+};
+
+/// Names of RenderView as written in YAML and on the command line.
+inline const char* RenderViewName(RenderView view) {
+  switch (view) {
+    case RenderView::kTop:
+      return "top";
+    case RenderView::kPerspective:
+      return "perspective";
+    case RenderView::kBoth:
+      return "both";
+  }
+  return "?";
+}
+
+}  // namespace totalsim::scenarios

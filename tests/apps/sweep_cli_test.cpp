@@ -1,0 +1,234 @@
+// `totalsim sweep` and `totalsim merge` end to end: the real binary, real signals, real GNU
+// parallel.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+int FinishedRunCount(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "runs", ec)) {
+    const std::string name = e.path().filename().string();
+    n += name.size() == 11 && name.substr(6) == ".json" ? 1 : 0;
+  }
+  return n;
+}
+
+class SweepCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("totalsim_sweep_cli_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliResult Run(const std::string& subcommand, const std::vector<std::string>& args) const {
+    std::string command = Quote(TOTALSIM_CLI_PATH) + " " + subcommand;
+    for (const std::string& a : args) {
+      command += ' ';
+      command += Quote(a);
+    }
+    command += " >" + Quote((dir_ / "stdout").string()) + " 2>" + Quote((dir_ / "stderr").string());
+    const int status = std::system(command.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadAll(dir_ / "stdout");
+    r.err = ReadAll(dir_ / "stderr");
+    return r;
+  }
+
+  /// The arguments of a small sweep of the shipped default scenario: 2 x 2 values x 2 seeds of
+  /// 1 simulated second (more values with wide = true, for the interruption test).
+  static std::vector<std::string> SweepArgs(const fs::path& out, bool wide = false) {
+    return {std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml",
+            "--param",
+            wide ? "robot.encoder_ticks_per_rev=128,256,512,1024,2048,4096"
+                 : "robot.encoder_ticks_per_rev=256,2048",
+            "--param",
+            wide ? "controller.speed_m_s=0.2,0.3,0.4" : "controller.speed_m_s=0.2,0.4",
+            "--seeds",
+            "2",
+            "--set",
+            wide ? "duration_s=2" : "duration_s=1",
+            "--out",
+            out.string(),
+            "--no-plots"};
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SweepCliTest, BadParamValueExits2NamingParamAndValue) {
+  std::vector<std::string> args = SweepArgs(dir_ / "s");
+  args.insert(args.end(), {"--param", "robot.wheel_radius_m=0.05,-0.5"});
+  const CliResult r = Run("sweep", args);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--param robot.wheel_radius_m=-0.5"));
+  EXPECT_THAT(r.err, HasSubstr("out of range"));
+  EXPECT_FALSE(fs::exists(dir_ / "s" / "runs"));
+}
+
+TEST_F(SweepCliTest, MalformedParamSeedsShardAndUnknownKeyExit2) {
+  const std::vector<std::vector<std::string>> extras = {
+      {"--param", "robot.mass_kg"},
+      {"--param", "robot.mass_kg=1,,2"},
+      {"--param", "robot.no_such_key=1,2"},
+      {"--shard", "0/4"},
+      {"--shard", "5/4"},
+      {"--shard", "x"},
+      {"--seeds", "0"},
+      {"--jobs", "0"},
+  };
+  for (const auto& extra : extras) {
+    std::vector<std::string> args = SweepArgs(dir_ / "s");
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = Run("sweep", args);
+    EXPECT_EQ(r.exit_code, 2) << extra[0] << " " << extra[1] << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(extra[0])) << r.err;
+  }
+}
+
+TEST_F(SweepCliTest, DifferentDefinitionInTheSameDirExits2UnlessForced) {
+  ASSERT_EQ(Run("sweep", SweepArgs(dir_ / "s")).exit_code, 0);
+  std::vector<std::string> args = SweepArgs(dir_ / "s");
+  args.insert(args.end(), {"--set", "robot.mass_kg=5"});
+  const CliResult r = Run("sweep", args);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("different sweep"));
+  args.push_back("--force");
+  EXPECT_EQ(Run("sweep", args).exit_code, 0);
+}
+
+TEST_F(SweepCliTest, SigtermMidwayThenRerunEqualsACleanSweep) {
+  const fs::path out = dir_ / "interrupted";
+  std::vector<std::string> args = {TOTALSIM_CLI_PATH, "sweep"};
+  for (const std::string& a : SweepArgs(out, true)) args.push_back(a);
+  args.insert(args.end(), {"--jobs", "1", "--quiet"});
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string err = (dir_ / "interrupted.err").string();
+    if (!std::freopen(err.c_str(), "w", stderr)) ::_exit(127);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  // 36 runs of ~0.1 s each on one thread: wait for the third, then interrupt.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (FinishedRunCount(out) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const int kept = FinishedRunCount(out);
+  ASSERT_GE(kept, 3);
+  ASSERT_LT(kept, 36) << "the sweep finished before the signal; make it longer";
+  EXPECT_FALSE(fs::exists(out / "results.csv"));
+
+  std::map<fs::path, fs::file_time_type> before;
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    before[e.path()] = fs::last_write_time(e.path());
+
+  const CliResult resumed = Run("sweep", SweepArgs(out, true));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr("(" + std::to_string(kept) + " already done"));
+  EXPECT_EQ(FinishedRunCount(out), 36);
+  for (const auto& [path, mtime] : before) {
+    if (path.filename().string().size() != 11) continue;  // a temporary file
+    EXPECT_EQ(fs::last_write_time(path), mtime) << path << " was rerun";
+  }
+
+  ASSERT_EQ(Run("sweep", SweepArgs(dir_ / "clean", true)).exit_code, 0);
+  EXPECT_EQ(ReadAll(out / "results.csv"), ReadAll(dir_ / "clean" / "results.csv"));
+  EXPECT_EQ(ReadAll(out / "summary.csv"), ReadAll(dir_ / "clean" / "summary.csv"));
+}
+
+TEST_F(SweepCliTest, FourShardsThroughGnuParallelMergeToTheUnshardedSweep) {
+  if (std::system("command -v parallel >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "GNU parallel is not installed (apt-get install parallel); skipping the "
+                    "four-shard test";
+  }
+  ASSERT_EQ(Run("sweep", SweepArgs(dir_ / "all")).exit_code, 0);
+
+  // All four shards share one directory, each one process with one thread.
+  const fs::path shared = dir_ / "shared";
+  std::string command =
+      "parallel --will-cite --halt now,fail=1 -j 2 " + Quote(TOTALSIM_CLI_PATH) + " sweep";
+  for (const std::string& a : SweepArgs(shared)) {
+    command += ' ';
+    command += Quote(a);
+  }
+  command += " --jobs 1 --quiet --shard {}/4 ::: 1 2 3 4 2>" + Quote((dir_ / "perr").string());
+  ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir_ / "perr");
+  EXPECT_FALSE(fs::exists(shared / "results.csv"));
+  EXPECT_EQ(FinishedRunCount(shared), 8);
+
+  const CliResult merged = Run("merge", {shared.string(), "--no-plots"});
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(ReadAll(shared / "results.csv"), ReadAll(dir_ / "all" / "results.csv"));
+  EXPECT_EQ(ReadAll(shared / "summary.csv"), ReadAll(dir_ / "all" / "summary.csv"));
+}
+
+TEST_F(SweepCliTest, MergeReportsMissingRunsAndMismatchedSweeps) {
+  std::vector<std::string> args = SweepArgs(dir_ / "half");
+  args.insert(args.end(), {"--shard", "1/2"});
+  ASSERT_EQ(Run("sweep", args).exit_code, 0);
+  const CliResult missing = Run("merge", {(dir_ / "half").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("4 of 8 runs missing"));
+  EXPECT_THAT(missing.err, HasSubstr("missing run ids: 1, 3, 5, 7"));
+
+  std::vector<std::string> other = SweepArgs(dir_ / "other");
+  other.insert(other.end(), {"--shard", "2/2", "--set", "robot.mass_kg=5"});
+  ASSERT_EQ(Run("sweep", other).exit_code, 0);
+  const CliResult mismatch = Run("merge", {(dir_ / "half").string(), (dir_ / "other").string(),
+                                           "--out", (dir_ / "m").string()});
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_THAT(mismatch.err, HasSubstr("different sweep"));
+}
+
+}  // namespace

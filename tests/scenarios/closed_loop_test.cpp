@@ -1,0 +1,198 @@
+#include "scenarios/closed_loop.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "scenarios/runner.hpp"
+#include "scenarios/scenario_loader.hpp"
+
+namespace totalsim::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+/// A short closed loop: the paper's triangle, a 0.6 m drive, the default sensor.
+constexpr const char* kClosedLoop =
+    "duration_s: 2\n"                                              // 1
+    "beacons:\n"                                                   // 2
+    "  - {id: 1, position: [0.0, 1.0]}\n"                          // 3
+    "  - {id: 2, position: [-0.866, -0.5]}\n"                      // 4
+    "  - {id: 3, position: [0.866, -0.5]}\n"                       // 5
+    "robot: {start: {x: -0.3, y: 0.0, theta_deg: 0}}\n"            // 6
+    "controller: {waypoints: [[0.3, 0.0]], feedback: estimate}\n"  // 7
+    "sensor:\n"                                                    // 8
+    "  rotation_hz: 10\n";                                         // 9
+
+std::string LoadError(const std::string& yaml, const std::vector<Override>& overrides = {}) {
+  try {
+    LoadScenarioString(yaml, "x.yaml", overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ClosedLoopTest, AssumedBearingNoiseCombinesNoiseEncoderAndRayGrid) {
+  sensor::SensorParams p;
+  p.angle_noise_std_deg = 0.01;
+  p.encoder_ticks_per_rev = 65536;
+  p.rays_per_rev = 3600;
+  const double noise = DegToRad(0.01);
+  const double enc = kTwoPi / 65536;
+  const double ray = kTwoPi / 3600;
+  EXPECT_DOUBLE_EQ(AssumedBearingNoiseStd(p),
+                   std::sqrt(noise * noise + enc * enc / 12.0 + ray * ray / 12.0));
+  p.angle_noise_std_deg = 0.0;
+  p.rays_per_rev = 1000000;
+  p.encoder_ticks_per_rev = 1000000000;
+  EXPECT_LT(AssumedBearingNoiseStd(p), 2e-6) << "no noise, fine grid: almost exact bearings";
+}
+
+TEST(ClosedLoopTest, SensorAndLocalizationKeysFillTheStructs) {
+  const Scenario s = LoadScenarioString(
+      std::string(kClosedLoop) +
+          "  direction: cw\n  rays_per_rev: 720\n  encoder_ticks_per_rev: 4096\n"
+          "  angle_noise_std_deg: 0.2\n  max_range_m: 5\n  height_m: 0.3\n  x_m: 0.05\n"
+          "  y_m: -0.01\n  miss_probability: 0.1\n  initial_angle_deg: 90\n"
+          "localization:\n  fusion: total_only\n  max_inv_abs_d: 1.5\n"
+          "  innovation_gate_chi2: 20\n  bearing_noise_std_deg: 0.5\n"
+          "  rolling_scan_compensation: false\n  triplet_selection: most_recent\n"
+          "  odometry_noise: {position_var_per_m: 2e-4}\n  reinit_after_rejections: 0\n",
+      "x.yaml");
+  ASSERT_TRUE(s.sensor);
+  EXPECT_EQ(s.sensor->direction, sensor::TurretDirection::kCw);
+  EXPECT_EQ(s.sensor->rays_per_rev, 720);
+  EXPECT_EQ(s.sensor->encoder_ticks_per_rev, 4096);
+  EXPECT_EQ(s.sensor->angle_noise_std_deg, 0.2);
+  EXPECT_EQ(s.sensor->x_m, 0.05);
+  EXPECT_EQ(s.sensor->miss_probability, 0.1);
+  EXPECT_EQ(s.localization.fusion, localization::FusionMode::kTotalOnly);
+  EXPECT_EQ(s.localization.max_inv_abs_d, 1.5);
+  EXPECT_EQ(s.localization.innovation_gate_chi2, 20.0);
+  EXPECT_FALSE(s.localization.rolling_scan_compensation);
+  EXPECT_EQ(s.localization.triplet_selection, localization::TripletSelection::kMostRecent);
+  EXPECT_EQ(s.localization.odometry_noise.position_var_per_m, 2e-4);
+  EXPECT_EQ(s.localization.reinit_after_rejections, 0);
+  EXPECT_DOUBLE_EQ(EffectiveLocalizerParams(s).bearing_noise_std, DegToRad(0.5));
+  EXPECT_EQ(EffectiveLocalizerParams(s).initial_pose_W.p, s.start_W.p);
+}
+
+TEST(ClosedLoopTest, BearingNoiseDefaultsFromTheSensor) {
+  const Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  EXPECT_DOUBLE_EQ(EffectiveLocalizerParams(s).bearing_noise_std,
+                   AssumedBearingNoiseStd(*s.sensor));
+}
+
+TEST(ClosedLoopTest, BadKeysAndValuesPointAtTheLine) {
+  EXPECT_THAT(
+      LoadError(std::string(kClosedLoop) + "  rotation_hzz: 5\n"),
+      StartsWith("x.yaml:10: sensor.rotation_hzz: unknown key (did you mean rotation_hz?)"));
+  EXPECT_EQ(
+      LoadError(kClosedLoop, {ParseOverride("sensor.rotation_hz=-1")}),
+      "x.yaml (--set sensor.rotation_hz=-1): sensor.rotation_hz: -1 is out of range (0, 1000]");
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "  height_m: 0.9\n"),
+              StartsWith("x.yaml:10: sensor.height_m:"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "  direction: up\n"),
+              HasSubstr("sensor.direction: 'up' is not one of ccw, cw"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "localization:\n  fusion: magic\n"),
+              StartsWith("x.yaml:11: localization.fusion: 'magic' is not one of ekf"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "localization:\n  max_inv_abs_d: -3\n"),
+              StartsWith("x.yaml:11: localization.max_inv_abs_d: -3 is out of range"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "localization:\n  bearing_noise_std_deg: 90\n"),
+              StartsWith("x.yaml:11: localization.bearing_noise_std_deg: 90 is out of range"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "kidnap: {t_s: 1, x: 9, y: 0}\n"),
+              StartsWith("x.yaml:10: kidnap: (9, 0) is outside the arena"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "kidnap: {t_s: 5, x: 0, y: 0}\n"),
+              HasSubstr("kidnap.t_s: 5 is out of range (0, 2)"));
+  EXPECT_THAT(LoadError(kClosedLoop, {ParseOverride("sensor.enabled=false"),
+                                      ParseOverride("expect.fix_position_rmse_m=0.1")}),
+              HasSubstr("expect.fix_position_rmse_m: needs a sensor: section"));
+}
+
+class ClosedLoopRunTest : public ::testing::Test {
+ protected:
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_ = fs::temp_directory_path() / ("closed_loop_test_" + std::to_string(::getpid()));
+};
+
+TEST_F(ClosedLoopRunTest, EstimateColumnsAndSummaryComeFromTheLocalizer) {
+  const Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  RunOptions options;
+  options.out_dir = dir_;
+  const RunSummary summary = RunScenario(s, options);
+  EXPECT_EQ(summary.estimate_source, "ekf");
+  const nlohmann::json j = summary.ToJson();
+  // 2 s at 10 rev/s, three beacons: 60 passes, minus those under way at t = 0.
+  EXPECT_GE(j["detections"].get<long>(), 55);
+  EXPECT_EQ(j["fixes_total"].get<long>(), j["fixes_accepted"].get<long>() +
+                                              j["fixes_rejected"].get<long>() +
+                                              j["fixes_not_fused"].get<long>());
+  EXPECT_GT(j["fixes_accepted"].get<long>(), 40);
+  // Default sensor, 1 m from the beacons: fixes within millimetres (eq. (31)).
+  EXPECT_LT(j["fix_position_rmse_m"].get<double>(), 0.01);
+  EXPECT_LT(summary.estimate.position_rmse_m, 0.01);
+  // The estimate is not the odometry any more.
+  EXPECT_NE(summary.estimate.position_rmse_m, summary.odometry.position_rmse_m);
+
+  std::ifstream csv(dir_ / "trajectory.csv");
+  std::string header, first, line, last;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  while (std::getline(csv, line)) last = line;
+  EXPECT_THAT(header, ::testing::EndsWith(",ticks_right,inv_abs_d,fix_accepted"));
+  EXPECT_THAT(first, ::testing::EndsWith(",nan,0")) << "no fix at t = 0";
+  EXPECT_THAT(last, ::testing::EndsWith(",1")) << "the latest fix at the end was fused";
+}
+
+TEST_F(ClosedLoopRunTest, FusionModeNamesTheEstimateSource) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.localization.fusion = localization::FusionMode::kOdometryOnly;
+  s.localization.initial_pose_known = true;
+  const RunSummary odo = RunScenario(s);
+  EXPECT_EQ(odo.estimate_source, "odometry_only");
+  // Dead reckoning mapped by the (exact) start pose: the odometry itself; no fix is fused.
+  EXPECT_NEAR(odo.estimate.position_rmse_m, odo.odometry.position_rmse_m, 1e-9);
+  EXPECT_EQ(odo.ToJson()["fixes_accepted"], 0);
+  EXPECT_GT(odo.ToJson()["fixes_not_fused"], 40);
+  s.localization.fusion = localization::FusionMode::kTotalOnly;
+  EXPECT_EQ(RunScenario(s).estimate_source, "total_only");
+}
+
+TEST_F(ClosedLoopRunTest, DeterministicPerSeed) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.sensor->angle_noise_std_deg = 0.1;
+  const RunSummary a = RunScenario(s);
+  const RunSummary b = RunScenario(s);
+  EXPECT_EQ(a.final_state_hash, b.final_state_hash);
+  EXPECT_EQ(a.ToJson()["fix_position_rmse_m"], b.ToJson()["fix_position_rmse_m"]);
+  EXPECT_EQ(a.estimate.position_rmse_m, b.estimate.position_rmse_m);
+  s.seed = 2;
+  const RunSummary c = RunScenario(s);
+  EXPECT_NE(a.ToJson()["fix_position_rmse_m"], c.ToJson()["fix_position_rmse_m"]);
+}
+
+TEST_F(ClosedLoopRunTest, KidnapMovesTheTruthNotTheOdometry) {
+  Scenario s = LoadScenarioString(
+      std::string(kClosedLoop) + "kidnap: {t_s: 1.0, x: 0.0, y: -0.2, theta_deg: 45}\n", "x.yaml");
+  s.duration_s = 3.0;
+  const RunSummary summary = RunScenario(s);
+  const nlohmann::json j = summary.ToJson();
+  EXPECT_DOUBLE_EQ(j["kidnap_t_s"].get<double>(), 1.0);
+  // Moved ~0.2 m at 1 s (the robot is near x = -0.1 then): the odometry keeps that error.
+  EXPECT_GT(summary.odometry.position_max_m, 0.15);
+  ASSERT_FALSE(j["kidnap_recovery_s"].is_null()) << "recovered before the end";
+  EXPECT_LT(j["kidnap_recovery_s"].get<double>(), 1.0);
+  EXPECT_GE(j["reinitializations"].get<long>(), 1);
+}
+
+}  // namespace
+}  // namespace totalsim::scenarios
