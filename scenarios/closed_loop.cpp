@@ -99,7 +99,8 @@ class ClosedLoopObserver final : public RunObserver {
         localizer_(MapOf(scenario), EffectiveLocalizerParams(scenario)),
         truth_(kTruthHistory),
         kidnap_step_(KidnapStep(scenario)),
-        source_(localization::ToString(scenario.localization.fusion)) {}
+        source_(localization::ToString(scenario.localization.fusion)),
+        sensor_range_m_(std::min(scenario.sensor->max_range_m, scenario.arena.size_m.norm())) {}
 
   void OnStart(RunState& state) override {
     truth_.Push(state.t_s, state.X_WB_true);
@@ -193,6 +194,7 @@ class ClosedLoopObserver final : public RunObserver {
     for (const localization::BeaconDetection& d : detections) {
       const std::optional<localization::FixRecord> fix = localizer_.AddDetection(d);
       if (!fix || !fix->result.ok()) continue;
+      if (!fix->accepted()) RememberRejected(fix->result.p_WB);
       const std::optional<Pose2> truth = truth_.At(fix->t_s);
       if (!truth) continue;  // older than the truth history (only right after a kidnap)
       fix_errors_.Add({fix->result.p_WB, fix->result.theta_WB}, *truth);
@@ -202,7 +204,20 @@ class ClosedLoopObserver final : public RunObserver {
   void Publish(RunState& state) const {
     state.X_WB_est = localizer_.estimate().X_WB;
     state.estimate_source = source_;
+    state.sensor_beam_rad = sensor_.beam_angle_rad();
+    state.sensor_range_m = sensor_range_m_;
+    state.rejected_fixes_W = rejected_W_;
   }
+
+  /// Keeps the latest kMaxRejectedShown rejected fixes for pictures (bounded for long runs).
+  void RememberRejected(const Eigen::Vector2d& p_W) {
+    if (rejected_W_.size() >= 2 * kMaxRejectedShown) {
+      rejected_W_.erase(rejected_W_.begin(), rejected_W_.begin() + kMaxRejectedShown);
+    }
+    rejected_W_.push_back(p_W);
+  }
+
+  static constexpr std::size_t kMaxRejectedShown = 2000;
 
   sensor::BeaconSensor sensor_;
   localization::BeaconLocalizer localizer_;
@@ -212,6 +227,8 @@ class ClosedLoopObserver final : public RunObserver {
   FixErrorStats fix_errors_;
   std::optional<double> last_off_track_t_s_;
   bool off_track_at_last_sample_ = false;
+  std::vector<Eigen::Vector2d> rejected_W_;
+  double sensor_range_m_ = 0.0;
 };
 
 }  // namespace

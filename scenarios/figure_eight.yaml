@@ -1,5 +1,5 @@
 # A figure eight through the beacon triangle, cycled until the end of the run, steering on
-# the true pose; noisy encoders make the odometry (and, until the localizer lands, the
+# the true pose; noisy encoders make the odometry (and, as the file has no sensor: section, the
 # estimate) drift away from the truth.
 name: figure_eight
 seed: 7

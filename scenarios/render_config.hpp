@@ -25,8 +25,11 @@ struct RenderOverlays {
   bool legend = true;          ///< legend in the side panel
   bool beacon_labels = true;   ///< beacon ids
   bool critic_circle = true;   ///< circle through the first three beacons
-  bool sensor_ray = true;      ///< the sensor's current ray (when a sensor publishes one)
-  bool rejected_fixes = true;  ///< fixes the localizer rejected (when it publishes them)
+  /// The sensor's current ray and the fixes the localizer rejected (when a sensor runs). Off by
+  /// default: trajectory.csv does not carry them, so `totalsim render` could not redraw a
+  /// snapshot that shows them byte for byte.
+  bool sensor_ray = false;
+  bool rejected_fixes = false;
   bool scale_bar = true;       ///< top view only
   bool axis_labels = true;     ///< metre labels on the grid, top view only
 };

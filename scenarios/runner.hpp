@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,12 @@ struct RunState {
   Pose2 X_WB_est;         ///< the estimate; the odometry unless an observer replaces it
   std::string estimate_source = "odometry";  ///< set by whoever replaces the estimate
   robot::Twist command;                      ///< the controller's last command
+  /// For pictures, published by the closed loop when a sensor runs: the beam angle relative to
+  /// the chassis heading (rad) and the range it is drawn to (m); the positions of the ok fixes
+  /// the localizer rejected, the latest few thousand (valid until the next step).
+  std::optional<double> sensor_beam_rad;
+  double sensor_range_m = 0.0;
+  std::span<const Eigen::Vector2d> rejected_fixes_W;
 };
 
 /// A plug-in of the run loop (sensor, localizer, renderer, probes in tests). Every hook has an

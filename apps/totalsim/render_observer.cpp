@@ -140,8 +140,20 @@ void RunPictures::Draw(render::View view, const fs::path& path) {
   written_.push_back(path);
 }
 
+void RunPictures::SetOverlays(std::optional<double> beam_rad, double beam_length_m,
+                              std::span<const Eigen::Vector2d> rejected_W) {
+  sensor_ray_.reset();
+  if (beam_rad) sensor_ray_ = render::SensorRay{*beam_rad, beam_length_m};
+  // The list only grows (or drops its oldest half): copy when it changed, not every sample.
+  const bool changed = rejected_W.size() != rejected_W_.size() ||
+                       (!rejected_W.empty() && rejected_W.back() != rejected_W_.back());
+  if (changed) rejected_W_.assign(rejected_W.begin(), rejected_W.end());
+}
+
 render::FrameState RunPictures::Frame() const {
   render::FrameState frame;
+  frame.sensor_ray = sensor_ray_;
+  frame.rejected_W = rejected_W_;
   frame.time_s = t_s_;
   frame.X_WB = X_WB_true_;
   frame.truth_W = truth_W_;
@@ -167,6 +179,7 @@ void RenderObserver::OnStart(scenarios::RunState& state) {
 
 void RenderObserver::OnSample(const scenarios::RunState& state, std::vector<double>&) {
   pictures_->AddSample(state.t_s, state.X_WB_true, state.X_WB_est, state.X_WB_odom);
+  pictures_->SetOverlays(state.sensor_beam_rad, state.sensor_range_m, state.rejected_fixes_W);
 }
 
 void RenderObserver::OnFinish(const scenarios::RunState&, scenarios::RunSummary&) {

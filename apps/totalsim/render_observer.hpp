@@ -1,4 +1,5 @@
 #pragma once
+#include <span>
 /// Pictures of a run, for `totalsim run` (live, as a RunObserver) and `totalsim render` (again,
 /// from a finished run's scenario.yaml and trajectory.csv). Both feed the same RunPictures with
 /// the trajectory samples, so a picture drawn live and one drawn again from the files are the
@@ -56,6 +57,10 @@ class RunPictures {
   /// Adds one trajectory sample and draws every picture due at t_s. Samples come in time
   /// order. Throws std::runtime_error (naming the file) when a picture cannot be written.
   void AddSample(double t_s, const Pose2& X_WB_true, const Pose2& X_WB_est, const Pose2& X_WB_odom);
+  /// The live overlays of the latest sample (a run with a sensor): the beam angle relative to
+  /// the chassis (rad) and its drawn length (m), and the rejected fixes so far (m, in W).
+  void SetOverlays(std::optional<double> beam_rad, double beam_length_m,
+                   std::span<const Eigen::Vector2d> rejected_W);
   /// Draws the end snapshot (if planned) at the last sample. Call once, after the last sample.
   void Finish();
 
@@ -83,6 +88,8 @@ class RunPictures {
 
   double t_s_ = 0.0;
   Pose2 X_WB_true_;
+  std::optional<render::SensorRay> sensor_ray_;
+  std::vector<Eigen::Vector2d> rejected_W_;
   std::vector<Eigen::Vector2d> truth_W_, estimate_W_, odometry_W_;
   std::int64_t samples_ = 0;
   double position_sq_sum_ = 0.0, heading_sq_sum_ = 0.0;  // estimate vs truth (m^2, rad^2)

@@ -1,45 +1,29 @@
 // Tests of `totalsim errormap` (apps/totalsim/errormap_command.cpp): the real binary runs on a
 // small grid in a temporary folder; its files, their columns and its exit codes are checked
 // against the contract in its --help.
-#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "cli_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 constexpr const char* kHeader =
     "x,y,pos_std_m,pos_rms_m,heading_std_b1_deg,heading_std_deg,mean_inv_abs_d,ok_fraction";
 const std::vector<std::string> kCases = {"config1_sigma0.01deg", "config1_sigma0.1deg",
                                          "config2_sigma0.01deg", "config2_sigma0.1deg"};
-
-struct RunResult {
-  std::string out;
-  std::string err;
-  int exit_code = -1;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -59,56 +43,13 @@ bool GnuplotOnPath() {
 
 class ErrormapCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("totalsim_errormap_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-
   /// Runs `totalsim errormap ARGS...`; with path_override, PATH is replaced by it.
-  RunResult Run(const std::vector<std::string>& args, const char* path_override = nullptr) {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    std::vector<std::string> argv_text{TOTALSIM_CLI_PATH, "errormap"};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& arg : argv_text) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-
-    std::vector<std::string> env_text;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string entry = *e;
-      if (path_override == nullptr || entry.rfind("PATH=", 0) != 0) env_text.push_back(entry);
-    }
-    if (path_override != nullptr) env_text.push_back(std::string("PATH=") + path_override);
-    std::vector<char*> envp;
-    for (std::string& entry : env_text) envp.push_back(entry.data());
-    envp.push_back(nullptr);
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = 0;
-    const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    RunResult result;
-    EXPECT_EQ(spawned, 0) << "cannot start " << TOTALSIM_CLI_PATH;
-    if (spawned != 0) return result;
-    int status = 0;
-    EXPECT_EQ(::waitpid(pid, &status, 0), pid);
-    EXPECT_TRUE(WIFEXITED(status)) << "the program did not exit normally (crashed?)";
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadFile(out);
-    result.err = ReadFile(err);
-    return result;
+  CliResult Run(const std::vector<std::string>& args, const char* path_override = nullptr) {
+    std::vector<std::string> argv{"errormap"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<std::string> env;
+    if (path_override != nullptr) env.push_back(std::string("PATH=") + path_override);
+    return RunCli(argv, {}, env);
   }
 
   /// Every case's CSV: the header, then 21 x 21 rows of 8 fields, x fastest, ok points finite.
@@ -136,12 +77,13 @@ class ErrormapCliTest : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
+  const TempDir tmp_{"totalsim_errormap"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(ErrormapCliTest, SmallGridWritesTheCsvsTheReportAndThePngs) {
   const fs::path out = dir_ / "maps";
-  const RunResult run =
+  const CliResult run =
       Run({"--out", out.string(), "--step", "0.2", "--trials", "50", "--threads", "2"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("Spearman"));
@@ -162,7 +104,7 @@ TEST_F(ErrormapCliTest, SmallGridWritesTheCsvsTheReportAndThePngs) {
 
 TEST_F(ErrormapCliTest, WithoutGnuplotTheCsvsAreWrittenAndThePngsSkipped) {
   const fs::path out = dir_ / "maps";
-  const RunResult run =
+  const CliResult run =
       Run({"--out", out.string(), "--step", "0.2", "--trials", "50"}, "/nonexistent");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.err, HasSubstr("PNGs skipped"));
@@ -186,13 +128,13 @@ TEST_F(ErrormapCliTest, SameSeedSameBytesWhateverTheThreadCount) {
 
 TEST_F(ErrormapCliTest, EncoderAndCustomBeaconsNameTheirFiles) {
   const fs::path out = dir_ / "enc";
-  const RunResult run = Run({"--out", out.string(), "--step", "0.5", "--trials", "20", "--no-plots",
+  const CliResult run = Run({"--out", out.string(), "--step", "0.5", "--trials", "20", "--no-plots",
                              "--beacons=-1,0,1,0,0,2", "--beacons", "config1", "--encoder-ticks",
                              "4096", "--noise", "quantized"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_TRUE(fs::exists(out / "custom1_ticks4096.csv"));
   EXPECT_TRUE(fs::exists(out / "config1_ticks4096.csv"));
-  const RunResult both =
+  const CliResult both =
       Run({"--out", out.string(), "--step", "0.5", "--trials", "20", "--no-plots", "--beacons",
            "config2", "--sigma-deg", "0.05", "--encoder-ticks", "4096"});
   ASSERT_EQ(both.exit_code, 0) << both.err;
@@ -227,13 +169,13 @@ TEST_F(ErrormapCliTest, BadValuesExitTwoNamingTheOptionAndTheRange) {
   for (const BadCase& bad : cases) {
     std::vector<std::string> args = {"--out", out, "--no-plots"};
     args.insert(args.end(), bad.args.begin(), bad.args.end());
-    const RunResult run = Run(args);
+    const CliResult run = Run(args);
     std::string joined;
     for (const std::string& a : bad.args) joined += a + " ";
     EXPECT_EQ(run.exit_code, 2) << joined << run.err;
     EXPECT_THAT(run.err, HasSubstr(bad.expected)) << joined;
   }
-  const RunResult no_out = Run({"--step", "0.5"});
+  const CliResult no_out = Run({"--step", "0.5"});
   EXPECT_EQ(no_out.exit_code, 2);
   EXPECT_THAT(no_out.err, HasSubstr("--out"));
   EXPECT_FALSE(fs::exists(out + "/config1_sigma0.01deg.csv"));

@@ -2,45 +2,24 @@
 // the default scenario at a small picture size.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "cli_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string Quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
+using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 /// Width and height from a PNG's signature and IHDR chunk; {-1, -1} when it is not a PNG.
 std::pair<int, int> PngSize(const fs::path& path) {
-  const std::string bytes = ReadAll(path);
+  const std::string bytes = ReadFile(path);
   static const std::string kSignature = "\x89PNG\r\n\x1a\n";
   if (bytes.size() < 33 || bytes.compare(0, 8, kSignature) != 0 ||
       bytes.compare(12, 4, "IHDR") != 0) {
@@ -65,26 +44,10 @@ std::vector<std::string> Pngs(const fs::path& dir) {
 
 class RenderCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("totalsim_render_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  /// Runs `totalsim ARGS...` with stdout and stderr captured; env is prepended (VAR=value).
+  /// Runs `totalsim ARGS...` with stdout and stderr captured; env adds or replaces variables
+  /// (VAR=value).
   CliResult Cli(const std::vector<std::string>& args, const std::string& env = "") const {
-    std::string command = env + (env.empty() ? "" : " ") + Quote(TOTALSIM_CLI_PATH);
-    for (const std::string& a : args) command += ' ' + Quote(a);
-    command += " >" + Quote((dir_ / "stdout").string()) + " 2>" + Quote((dir_ / "stderr").string());
-    const int status = std::system(command.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadAll(dir_ / "stdout");
-    r.err = ReadAll(dir_ / "stderr");
-    return r;
+    return RunCli(args, {}, env.empty() ? std::vector<std::string>{} : std::vector{env});
   }
 
   /// A 2 s run of the default scenario with snapshots at 1 s and the end, 320x240.
@@ -99,7 +62,8 @@ class RenderCliTest : public ::testing::Test {
     return Cli(args);
   }
 
-  fs::path dir_;
+  const TempDir tmp_{"totalsim_render_cli"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(RenderCliTest, RunWritesSnapshotsOfTheConfiguredSize) {
@@ -121,22 +85,22 @@ TEST_F(RenderCliTest, RenderingDoesNotChangeTheRun) {
   const CliResult r = RunShort(without, {"--no-render"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Pngs(without).empty());
-  const std::string csv = ReadAll(without / "trajectory.csv");
+  const std::string csv = ReadFile(without / "trajectory.csv");
   EXPECT_GT(csv.size(), 1000u);
-  EXPECT_EQ(ReadAll(with / "trajectory.csv"), csv);
+  EXPECT_EQ(ReadFile(with / "trajectory.csv"), csv);
 }
 
 TEST_F(RenderCliTest, EffectiveScenarioRunsAgainToTheSameTrajectory) {
   const fs::path first = dir_ / "first";
   ASSERT_EQ(RunShort(first, {"--no-render", "--seed", "7"}).exit_code, 0);
-  const std::string yaml = ReadAll(first / "scenario.yaml");
+  const std::string yaml = ReadFile(first / "scenario.yaml");
   EXPECT_THAT(yaml, HasSubstr("seed: 7"));
   EXPECT_THAT(yaml, HasSubstr("duration_s: 2"));
   const fs::path again = dir_ / "again";
   const CliResult r =
       Cli({"run", (first / "scenario.yaml").string(), "--out", again.string(), "--no-render"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(ReadAll(again / "trajectory.csv"), ReadAll(first / "trajectory.csv"));
+  EXPECT_EQ(ReadFile(again / "trajectory.csv"), ReadFile(first / "trajectory.csv"));
 }
 
 TEST_F(RenderCliTest, RenderDrawsAgainFromTheRunFiles) {
@@ -155,7 +119,7 @@ TEST_F(RenderCliTest, RenderDrawsAgainFromTheRunFiles) {
   // Drawn from the same samples, a top view drawn again is the live snapshot, byte for byte.
   const fs::path again = dir_ / "again";
   ASSERT_EQ(Cli({"render", run.string(), "--out", again.string(), "--at", "1"}).exit_code, 0);
-  EXPECT_EQ(ReadAll(again / "snapshot_001.000s.png"), ReadAll(run / "snapshot_001.000s.png"));
+  EXPECT_EQ(ReadFile(again / "snapshot_001.000s.png"), ReadFile(run / "snapshot_001.000s.png"));
 }
 
 TEST_F(RenderCliTest, RenderWritesFrames) {

@@ -1,11 +1,8 @@
 // `totalsim run` end to end: the real binary on real and malformed scenario files.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,63 +11,25 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 /// A unit quaternion's norm is 1 up to the rounding of sin/cos and of the shortest decimal
 /// text: a few ulps, far below 1e-12.
 constexpr double kUnitNormTol = 1e-12;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-std::string Quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
 class RunCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("totalsim_run_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// Runs `totalsim run ARGS...` with stdout and stderr captured (stderr is not a terminal).
   CliResult Run(const std::vector<std::string>& args) const {
-    std::string command = Quote(TOTALSIM_CLI_PATH) + " run";
-    for (const std::string& a : args) {
-      command += ' ';
-      command += Quote(a);
-    }
-    command += " >" + Quote((dir_ / "stdout").string()) + " 2>" + Quote((dir_ / "stderr").string());
-    const int status = std::system(command.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadAll(dir_ / "stdout");
-    r.err = ReadAll(dir_ / "stderr");
-    return r;
+    std::vector<std::string> argv{"run"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return RunCli(argv);
   }
 
   /// The shipped default scenario, shortened (tests stay fast; the file is reused as is).
@@ -82,7 +41,8 @@ class RunCliTest : public ::testing::Test {
     return Run(args);
   }
 
-  fs::path dir_;
+  const TempDir tmp_{"totalsim_run_cli"};
+  const fs::path dir_ = tmp_.path();
 };
 
 /// A valid scenario, line by line, that the malformed cases below edit.
@@ -128,8 +88,7 @@ const MalformedCase kMalformed[] = {
     {"unknown_key", 2, "duraton_s: 1", "bad.yaml:2: duraton_s: unknown key"},
     {"typo_nested_key", 13, "  wheel_radious_m: 0.05",
      "bad.yaml:13: robot.wheel_radious_m: unknown key"},
-    {"negative_duration", 2, "duration_s: -1",
-     "bad.yaml:2: duration_s: -1 is out of range (0, "},
+    {"negative_duration", 2, "duration_s: -1", "bad.yaml:2: duration_s: -1 is out of range (0, "},
     {"zero_step", 3, "physics: {step_s: 0}",
      "bad.yaml:3: physics.step_s: 0 is out of range (0, 0.02]"},
     {"wheel_radius_out_of_range", 13, "  wheel_radius_m: 1.5",
@@ -202,9 +161,9 @@ TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
   std::set<std::string> names;
   for (const auto& entry : fs::directory_iterator(out)) names.insert(entry.path().filename());
   // scenario.yaml and the default render: snapshot at the end (render_cli_test covers them).
-  EXPECT_EQ(names, (std::set<std::string>{"trajectory.csv", "true.tum", "estimate.tum",
-                                          "odometry.tum", "summary.json", "scenario.yaml",
-                                          "snapshot_002.000s.png"}))
+  EXPECT_EQ(names,
+            (std::set<std::string>{"trajectory.csv", "true.tum", "estimate.tum", "odometry.tum",
+                                   "summary.json", "scenario.yaml", "snapshot_002.000s.png"}))
       << "and no temporary file left behind";
 
   std::ifstream csv(out / "trajectory.csv");
@@ -244,7 +203,7 @@ TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
     EXPECT_EQ(lines, rows);
   }
 
-  const auto summary = nlohmann::json::parse(ReadAll(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
   for (const char* key :
        {"scenario", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "position_rmse_m",
         "position_max_m", "heading_rmse_deg", "heading_max_deg", "final_waypoint_error_m", "pass",
@@ -265,9 +224,9 @@ TEST_F(RunCliTest, SameSeedGivesByteIdenticalTrajectories) {
       "--set", "robot.encoder_tick_noise_std=2", "--set", "expect={}", "--seed", "42"};
   ASSERT_EQ(RunDefault(dir_ / "r1", noisy).exit_code, 0);
   ASSERT_EQ(RunDefault(dir_ / "r2", noisy).exit_code, 0);
-  EXPECT_EQ(ReadAll(dir_ / "r1/trajectory.csv"), ReadAll(dir_ / "r2/trajectory.csv"));
-  EXPECT_EQ(ReadAll(dir_ / "r1/estimate.tum"), ReadAll(dir_ / "r2/estimate.tum"));
-  const auto summary = nlohmann::json::parse(ReadAll(dir_ / "r1/summary.json"));
+  EXPECT_EQ(ReadFile(dir_ / "r1/trajectory.csv"), ReadFile(dir_ / "r2/trajectory.csv"));
+  EXPECT_EQ(ReadFile(dir_ / "r1/estimate.tum"), ReadFile(dir_ / "r2/estimate.tum"));
+  const auto summary = nlohmann::json::parse(ReadFile(dir_ / "r1/summary.json"));
   EXPECT_EQ(summary["seed"], 42) << "--seed overrides the file's seed";
 }
 
@@ -279,14 +238,14 @@ TEST_F(RunCliTest, DifferentSeedsDifferWhenNoiseIsOn) {
   b.insert(b.end(), {"--seed", "2"});
   ASSERT_EQ(RunDefault(dir_ / "s1", a).exit_code, 0);
   ASSERT_EQ(RunDefault(dir_ / "s2", b).exit_code, 0);
-  EXPECT_NE(ReadAll(dir_ / "s1/trajectory.csv"), ReadAll(dir_ / "s2/trajectory.csv"));
+  EXPECT_NE(ReadFile(dir_ / "s1/trajectory.csv"), ReadFile(dir_ / "s2/trajectory.csv"));
 }
 
 TEST_F(RunCliTest, ExitsOneWhenACriterionFails) {
   const CliResult r = RunDefault(dir_ / "out", {"--set", "robot.encoder_tick_noise_std=2", "--set",
                                                 "expect={position_rmse_m: 1e-9}"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  const auto summary = nlohmann::json::parse(ReadAll(dir_ / "out/summary.json"));
+  const auto summary = nlohmann::json::parse(ReadFile(dir_ / "out/summary.json"));
   EXPECT_EQ(summary["pass"], false);
   ASSERT_EQ(summary["failures"].size(), 1u);
   EXPECT_THAT(summary["failures"][0].get<std::string>(), HasSubstr("position_rmse_m "));

@@ -17,23 +17,13 @@
 #include <thread>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 std::string Quote(const std::string& arg) {
   std::string quoted = "'";
@@ -53,28 +43,10 @@ int FinishedRunCount(const fs::path& dir) {
 
 class SweepCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("totalsim_sweep_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   CliResult Run(const std::string& subcommand, const std::vector<std::string>& args) const {
-    std::string command = Quote(TOTALSIM_CLI_PATH) + " " + subcommand;
-    for (const std::string& a : args) {
-      command += ' ';
-      command += Quote(a);
-    }
-    command += " >" + Quote((dir_ / "stdout").string()) + " 2>" + Quote((dir_ / "stderr").string());
-    const int status = std::system(command.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadAll(dir_ / "stdout");
-    r.err = ReadAll(dir_ / "stderr");
-    return r;
+    std::vector<std::string> argv{subcommand};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return RunCli(argv);
   }
 
   /// The arguments of a small sweep of the shipped default scenario: 2 x 2 values x 2 seeds of
@@ -95,7 +67,8 @@ class SweepCliTest : public ::testing::Test {
             "--no-plots"};
   }
 
-  fs::path dir_;
+  const TempDir tmp_{"totalsim_sweep_cli"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(SweepCliTest, BadParamValueExits2NamingParamAndValue) {
@@ -175,7 +148,8 @@ TEST_F(SweepCliTest, SigtermMidwayThenRerunEqualsACleanSweep) {
 
   const CliResult resumed = Run("sweep", SweepArgs(out, true));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_THAT(resumed.out, HasSubstr("(" + std::to_string(kept) + " already done"));
+  EXPECT_THAT(resumed.out,
+              HasSubstr(std::string("(").append(std::to_string(kept)) + " already done"));
   EXPECT_EQ(FinishedRunCount(out), 36);
   for (const auto& [path, mtime] : before) {
     if (path.filename().string().size() != 11) continue;  // a temporary file
@@ -183,8 +157,8 @@ TEST_F(SweepCliTest, SigtermMidwayThenRerunEqualsACleanSweep) {
   }
 
   ASSERT_EQ(Run("sweep", SweepArgs(dir_ / "clean", true)).exit_code, 0);
-  EXPECT_EQ(ReadAll(out / "results.csv"), ReadAll(dir_ / "clean" / "results.csv"));
-  EXPECT_EQ(ReadAll(out / "summary.csv"), ReadAll(dir_ / "clean" / "summary.csv"));
+  EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(dir_ / "clean" / "results.csv"));
+  EXPECT_EQ(ReadFile(out / "summary.csv"), ReadFile(dir_ / "clean" / "summary.csv"));
 }
 
 TEST_F(SweepCliTest, FourShardsThroughGnuParallelMergeToTheUnshardedSweep) {
@@ -203,14 +177,14 @@ TEST_F(SweepCliTest, FourShardsThroughGnuParallelMergeToTheUnshardedSweep) {
     command += Quote(a);
   }
   command += " --jobs 1 --quiet --shard {}/4 ::: 1 2 3 4 2>" + Quote((dir_ / "perr").string());
-  ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir_ / "perr");
+  ASSERT_EQ(std::system(command.c_str()), 0) << ReadFile(dir_ / "perr");
   EXPECT_FALSE(fs::exists(shared / "results.csv"));
   EXPECT_EQ(FinishedRunCount(shared), 8);
 
   const CliResult merged = Run("merge", {shared.string(), "--no-plots"});
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
-  EXPECT_EQ(ReadAll(shared / "results.csv"), ReadAll(dir_ / "all" / "results.csv"));
-  EXPECT_EQ(ReadAll(shared / "summary.csv"), ReadAll(dir_ / "all" / "summary.csv"));
+  EXPECT_EQ(ReadFile(shared / "results.csv"), ReadFile(dir_ / "all" / "results.csv"));
+  EXPECT_EQ(ReadFile(shared / "summary.csv"), ReadFile(dir_ / "all" / "summary.csv"));
 }
 
 TEST_F(SweepCliTest, MergeReportsMissingRunsAndMismatchedSweeps) {

@@ -1,12 +1,8 @@
 // Tests of `totalsim triangulate` (apps/totalsim/triangulate_command.cpp): the real binary runs
 // on files in a temporary folder; its CSV is checked against the poses the bearings were made
 // from, its statuses, messages and exit codes against the contract in its --help.
-#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Core>
 #include <array>
@@ -14,18 +10,18 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "test_tolerances.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 // Bearings are written with 17 significant digits (exact) and the answer read back from a
 // round-trip format, so only ToTal's own rounding is left: the shared tolerances of
@@ -35,20 +31,6 @@ constexpr double kMaxSpreadM = 6.0;
 constexpr double kPositionTolM = totalsim::test::kPositionTolRel * kMaxSpreadM;
 constexpr double kHeadingTolRad = totalsim::test::kHeadingTolRad;
 constexpr double kPi = 3.14159265358979323846;
-
-/// What one run of the binary produced.
-struct RunResult {
-  std::string out;
-  std::string err;
-  int exit_code = -1;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// One parsed output row; empty fields are NaN.
 struct OutRow {
@@ -163,52 +145,17 @@ void ExpectInvalidRow(const OutRow& row, const std::string& where) {
 
 class TriangulateCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("totalsim_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-
   /// Runs `totalsim triangulate ARGS... < stdin_text` and collects its output and exit code.
-  RunResult Run(const std::vector<std::string>& args, const std::string& stdin_text = "") {
+  CliResult Run(const std::vector<std::string>& args, const std::string& stdin_text = "") {
     const fs::path in = dir_ / "stdin.csv";
-    const fs::path out = dir_ / "stdout.csv";
-    const fs::path err = dir_ / "stderr.txt";
-    std::ofstream(in, std::ios::binary) << stdin_text;
-
-    std::vector<std::string> argv_text{TOTALSIM_CLI_PATH, "triangulate"};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& arg : argv_text) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, in.c_str(), O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = 0;
-    const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    RunResult result;
-    EXPECT_EQ(spawned, 0) << "cannot start " << TOTALSIM_CLI_PATH;
-    if (spawned != 0) return result;
-    int status = 0;
-    EXPECT_EQ(::waitpid(pid, &status, 0), pid);
-    EXPECT_TRUE(WIFEXITED(status)) << "the program did not exit normally (crashed?)";
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadFile(out);
-    result.err = ReadFile(err);
-    return result;
+    WriteFile(in, stdin_text);
+    std::vector<std::string> argv{"triangulate"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return RunCli(argv, in);
   }
 
-  fs::path dir_;
+  const TempDir tmp_{"totalsim_cli"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(TriangulateCliTest, BeaconsOptionRowsGiveBackTheTruePosesInOrder) {
@@ -218,7 +165,7 @@ TEST_F(TriangulateCliTest, BeaconsOptionRowsGiveBackTheTruePosesInOrder) {
     const auto phi = Bearings(kRegular, pose);
     input += Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]) + "\n";
   }
-  const RunResult run = Run({"--beacons", kRegularArg}, input);
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.err, "");
   const std::vector<OutRow> rows = ParseCsv(run.out);
@@ -251,7 +198,7 @@ TEST_F(TriangulateCliTest, PerRowBeaconsGiveBackTheTruePoses) {
     input += Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]) + "\n";
     poses.push_back(pose);
   }
-  const RunResult run = Run({}, input);
+  const CliResult run = Run({}, input);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   const std::vector<OutRow> rows = ParseCsv(run.out);
   ASSERT_EQ(rows.size(), poses.size());
@@ -274,7 +221,7 @@ TEST_F(TriangulateCliTest, DegreesAndClockwise) {
       {{"--beacons", kRegularArg, "--clockwise"}, clockwise},
       {{"--clockwise", "--beacons", kRegularArg, "--degrees"}, both}};
   for (const auto& [args, input] : cases) {
-    const RunResult run = Run(args, input);
+    const CliResult run = Run(args, input);
     EXPECT_EQ(run.exit_code, 0) << run.err;
     const std::vector<OutRow> rows = ParseCsv(run.out);
     ASSERT_EQ(rows.size(), poses.size());
@@ -295,7 +242,7 @@ TEST_F(TriangulateCliTest, TurretBearingsFromZeroTo360Degrees) {
     const double k = 180.0 / kPi;
     input += Format(phi[0] * k) + "," + Format(phi[1] * k) + "," + Format(phi[2] * k) + "\n";
   }
-  const RunResult run = Run({"--beacons", kRegularArg, "--degrees"}, input);
+  const CliResult run = Run({"--beacons", kRegularArg, "--degrees"}, input);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   const std::vector<OutRow> rows = ParseCsv(run.out);
   ASSERT_EQ(rows.size(), poses.size());
@@ -307,14 +254,14 @@ TEST_F(TriangulateCliTest, AnglesOptionGivesExactlyOneRowAndIgnoresStdin) {
   const Pose truth{{0.3, -0.4}, 0.25};
   const auto phi = Bearings(kRegular, truth);
   const std::string angles = Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]);
-  const RunResult run = Run({"--beacons", kRegularArg, "--angles=" + angles}, "1,2,3\n4,5,6\n");
+  const CliResult run = Run({"--beacons", kRegularArg, "--angles=" + angles}, "1,2,3\n4,5,6\n");
   EXPECT_EQ(run.exit_code, 0) << run.err;
   const std::vector<OutRow> rows = ParseCsv(run.out);
   ASSERT_EQ(rows.size(), 1u);
   ExpectRowIs(rows[0], truth, "--angles");
 
   // The paper's example: the centre of the regular triangle, heading 0, in degrees.
-  const RunResult centre = Run({"--beacons", kRegularArg, "--angles", "90,210,330", "--degrees"});
+  const CliResult centre = Run({"--beacons", kRegularArg, "--angles", "90,210,330", "--degrees"});
   EXPECT_EQ(centre.exit_code, 0) << centre.err;
   const std::vector<OutRow> one = ParseCsv(centre.out);
   ASSERT_EQ(one.size(), 1u);
@@ -339,7 +286,7 @@ TEST_F(TriangulateCliTest, BlankCommentCrlfAndSpacesAreAccepted) {
                             rows[1] + "  \n" + "\r\n" + rows[2] + "\n" + " " + Format(phi3[0]) +
                             " ,\t" + Format(phi3[1]) + " , +" + Format(a3_positive) +
                             "\r";  // last line: no final newline
-  const RunResult run = Run({"--beacons", kRegularArg}, input);
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.err, "");
   const std::vector<OutRow> out = ParseCsv(run.out);
@@ -349,7 +296,7 @@ TEST_F(TriangulateCliTest, BlankCommentCrlfAndSpacesAreAccepted) {
 }
 
 TEST_F(TriangulateCliTest, EmptyInputGivesTheHeaderOnly) {
-  const RunResult run = Run({"--beacons", kRegularArg}, "# nothing\n\n");
+  const CliResult run = Run({"--beacons", kRegularArg}, "# nothing\n\n");
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_EQ(run.out, "x,y,theta,inv_abs_d,status\n");
 }
@@ -373,7 +320,7 @@ TEST_F(TriangulateCliTest, MalformedRowsAreReportedByLineAndLoseNothing) {
                             "0.1,,0.3\n" +          // line 10: empty field
                             "x,y,z\n" +             // line 11: not numbers
                             good[2] + "\n";         // line 12
-  const RunResult run = Run({"--beacons", kRegularArg}, input);
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
   EXPECT_EQ(run.exit_code, 1);
   const std::vector<OutRow> rows = ParseCsv(run.out);
   ASSERT_EQ(rows.size(), 10u);
@@ -397,7 +344,7 @@ TEST_F(TriangulateCliTest, MalformedRowsAreReportedByLineAndLoseNothing) {
 TEST_F(TriangulateCliTest, DegenerateRowHasInfAndEmptyPose) {
   // Robot and beacons all on the x axis: every bearing difference is 0, no unique position.
   const std::string pi = Format(kPi);
-  const RunResult run = Run({"--beacons", "0,0,1,0,2,0"}, pi + "," + pi + "," + pi + "\n");
+  const CliResult run = Run({"--beacons", "0,0,1,0,2,0"}, pi + "," + pi + "," + pi + "\n");
   EXPECT_EQ(run.exit_code, 0) << "degenerate is not an error";
   EXPECT_EQ(run.out, "x,y,theta,inv_abs_d,status\n,,,inf,degenerate\n");
 }
@@ -407,7 +354,7 @@ TEST_F(TriangulateCliTest, CoincidentBeacons) {
   const Pose truth{{0.5, 0.2}, -1.0};
   const auto phi = Bearings(kRegular, truth);
   const std::string angles = Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]);
-  const RunResult run =
+  const CliResult run =
       Run({}, "1,1,2,2,1,1,0.1,0.2,0.3\n" + std::string(kRegularArg) + "," + angles + "\n");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.err, HasSubstr("line 1: B1 and B3 coincide"));
@@ -417,7 +364,7 @@ TEST_F(TriangulateCliTest, CoincidentBeacons) {
   ExpectRowIs(rows[1], truth, "after the coincident row");
 
   // --beacons: not a usage error; one warning, then every row is invalid_input.
-  const RunResult shared = Run({"--beacons", "0,0,0,0,1,1"}, "0.1,0.2,0.3\n0.4,0.5,0.6\n");
+  const CliResult shared = Run({"--beacons", "0,0,0,0,1,1"}, "0.1,0.2,0.3\n0.4,0.5,0.6\n");
   EXPECT_EQ(shared.exit_code, 1);
   EXPECT_THAT(shared.err, HasSubstr("--beacons \"0,0,0,0,1,1\": B1 and B2 coincide"));
   const std::vector<OutRow> invalid = ParseCsv(shared.out);
@@ -439,7 +386,7 @@ TEST_F(TriangulateCliTest, UsageErrorsExitWith2AndWriteNoRows) {
       {{"--beacons"}, "--beacons"},
   };
   for (const auto& [args, message] : cases) {
-    const RunResult run = Run(args, "0.1,0.2,0.3\n");
+    const CliResult run = Run(args, "0.1,0.2,0.3\n");
     EXPECT_EQ(run.exit_code, 2) << message;
     EXPECT_EQ(run.out, "") << message;
     EXPECT_THAT(run.err, HasSubstr(message));
@@ -447,7 +394,7 @@ TEST_F(TriangulateCliTest, UsageErrorsExitWith2AndWriteNoRows) {
 }
 
 TEST_F(TriangulateCliTest, HelpDocumentsTheContract) {
-  const RunResult run = Run({"--help"});
+  const CliResult run = Run({"--help"});
   EXPECT_EQ(run.exit_code, 0);
   for (const char* text :
        {"--beacons", "--angles", "--degrees", "--clockwise", "a1,a2,a3",
@@ -464,7 +411,7 @@ TEST_F(TriangulateCliTest, ManyRowsOneOutputRowEach) {
     const auto phi = Bearings(kRegular, pose);
     input += Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]) + "\n";
   }
-  const RunResult run = Run({"--beacons", kRegularArg}, input);
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
   EXPECT_EQ(run.exit_code, 0);
   const std::vector<OutRow> rows = ParseCsv(run.out);
   ASSERT_EQ(rows.size(), poses.size());

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
 #include "scenarios/runner.hpp"
 #include "scenarios/scenario_loader.hpp"
 
@@ -120,8 +120,8 @@ TEST(ClosedLoopTest, BadKeysAndValuesPointAtTheLine) {
 
 class ClosedLoopRunTest : public ::testing::Test {
  protected:
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_ = fs::temp_directory_path() / ("closed_loop_test_" + std::to_string(::getpid()));
+  const totalsim::testing::TempDir tmp_{"closed_loop_test"};
+  const fs::path dir_ = tmp_.path() / "run";  ///< not created: the run makes it
 };
 
 TEST_F(ClosedLoopRunTest, EstimateColumnsAndSummaryComeFromTheLocalizer) {

@@ -3,15 +3,15 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "cli_support.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -19,15 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using totalsim::testing::ReadFile;
 
 const fs::path kScenario = fs::path(TOTALSIM_SOURCE_DIR) / "scenarios" / "square_loop.yaml";
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -38,14 +32,6 @@ std::vector<std::string> Lines(const std::string& text) {
 
 class SweepTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("totalsim_sweep_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// 2 parameters x 2 values x 2 seeds = 8 runs of 1 simulated second each.
   SweepOptions SmallSweep(const fs::path& out) const {
     SweepOptions o;
@@ -60,7 +46,8 @@ class SweepTest : public ::testing::Test {
     return o;
   }
 
-  fs::path dir_;
+  const totalsim::testing::TempDir tmp_{"totalsim_sweep"};
+  const fs::path dir_ = tmp_.path() / "sweep";  ///< not created: the sweep makes it
 };
 
 TEST(SweepParamTest, SplitsAtTopLevelCommasOrBars) {
@@ -120,7 +107,7 @@ TEST_F(SweepTest, WritesOneRowPerRunSortedByRunId) {
   EXPECT_EQ(r.total, 8);
   EXPECT_EQ(r.ran, 8);
   EXPECT_TRUE(r.tables_written);
-  const std::vector<std::string> rows = Lines(ReadAll(dir_ / "results.csv"));
+  const std::vector<std::string> rows = Lines(ReadFile(dir_ / "results.csv"));
   ASSERT_EQ(rows.size(), 9u);
   EXPECT_THAT(rows[0], HasSubstr("run_id,robot.encoder_ticks_per_rev,controller.speed_m_s,seed,"
                                  "sim_time_s,"));
@@ -128,8 +115,8 @@ TEST_F(SweepTest, WritesOneRowPerRunSortedByRunId) {
   EXPECT_THAT(rows[0], ::testing::Not(HasSubstr("wall_time_s")));
   EXPECT_EQ(rows[1].substr(0, 15), "0,256,0.2,1,1,1");
   EXPECT_EQ(rows[8].substr(0, 16), "7,2048,0.4,2,1,1");
-  EXPECT_EQ(Lines(ReadAll(dir_ / "timing.csv")).size(), 9u);
-  const std::vector<std::string> summary = Lines(ReadAll(dir_ / "summary.csv"));
+  EXPECT_EQ(Lines(ReadFile(dir_ / "timing.csv")).size(), 9u);
+  const std::vector<std::string> summary = Lines(ReadFile(dir_ / "summary.csv"));
   ASSERT_EQ(summary.size(), 5u);  // header + 4 combinations
   EXPECT_THAT(summary[0], HasSubstr("n,sim_time_s_mean,sim_time_s_std,sim_time_s_min"));
   EXPECT_EQ(summary[1].substr(0, 10), "256,0.2,2,");
@@ -139,7 +126,7 @@ TEST_F(SweepTest, WritesOneRowPerRunSortedByRunId) {
 
 TEST_F(SweepTest, ResumeRerunsOnlyMissingRunsAndGivesTheSameResults) {
   RunSweep(SmallSweep(dir_));
-  const std::string clean = ReadAll(dir_ / "results.csv");
+  const std::string clean = ReadFile(dir_ / "results.csv");
   std::map<std::int64_t, fs::file_time_type> mtimes;
   for (int id = 0; id < 8; ++id) {
     char name[32];
@@ -153,7 +140,7 @@ TEST_F(SweepTest, ResumeRerunsOnlyMissingRunsAndGivesTheSameResults) {
   const SweepResult r = RunSweep(SmallSweep(dir_));
   EXPECT_EQ(r.skipped, 6);
   EXPECT_EQ(r.ran, 2);
-  EXPECT_EQ(ReadAll(dir_ / "results.csv"), clean);
+  EXPECT_EQ(ReadFile(dir_ / "results.csv"), clean);
   for (int id = 0; id < 8; ++id) {
     if (id == 2 || id == 5) continue;
     char name[32];
@@ -195,7 +182,7 @@ TEST_F(SweepTest, ADifferentDefinitionInTheSameDirectoryNeedsForce) {
   other.force = true;
   const SweepResult r = RunSweep(other);
   EXPECT_EQ(r.ran, 12);
-  EXPECT_EQ(Lines(ReadAll(dir_ / "results.csv")).size(), 13u);
+  EXPECT_EQ(Lines(ReadFile(dir_ / "results.csv")).size(), 13u);
 }
 
 TEST_F(SweepTest, BadValueIsNamedBeforeAnyRun) {
@@ -227,8 +214,8 @@ TEST_F(SweepTest, UnionOfShardsInSeparateDirectoriesEqualsTheUnshardedSweep) {
 
   const MergeResult merged = MergeSweeps(parts, dir_ / "merged", false);
   EXPECT_TRUE(merged.missing.empty());
-  EXPECT_EQ(ReadAll(dir_ / "merged" / "results.csv"), ReadAll(dir_ / "all" / "results.csv"));
-  EXPECT_EQ(ReadAll(dir_ / "merged" / "summary.csv"), ReadAll(dir_ / "all" / "summary.csv"));
+  EXPECT_EQ(ReadFile(dir_ / "merged" / "results.csv"), ReadFile(dir_ / "all" / "results.csv"));
+  EXPECT_EQ(ReadFile(dir_ / "merged" / "summary.csv"), ReadFile(dir_ / "all" / "summary.csv"));
 
   // A run present twice is an error.
   fs::copy_file(parts[0] / "runs" / "000000.json", parts[1] / "runs" / "000000.json");
