@@ -12,6 +12,7 @@
 
 #include "localization/geometry.hpp"
 #include "localization/total.hpp"
+#include "localization/triangulation_fixtures.hpp"
 #include "test_tolerances.hpp"
 
 namespace totalsim::localization {
@@ -20,20 +21,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Bearings seen from (p, theta), counter-clockwise, with std::atan2 (not wrapped).
-BearingTriplet TrueBearings(const BeaconTriplet& b, const Eigen::Vector2d& p, double theta) {
-  BearingTriplet phi{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    phi[i] = std::atan2(b[i].y() - p.y(), b[i].x() - p.x()) - theta;
-  }
-  return phi;
-}
-
-double Spread(const BeaconTriplet& b) {
-  return std::max({(b[0] - b[1]).norm(), (b[1] - b[2]).norm(), (b[2] - b[0]).norm()});
-}
-
-double AngleDist(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
+using testing::AngleDist;
+using testing::Spread;
+using testing::TrueBearings;
 
 /// Integer coordinates, so that points on the line through two beacons are exact.
 const BeaconTriplet kLayout = {Eigen::Vector2d(1, 2), Eigen::Vector2d(9, 6),

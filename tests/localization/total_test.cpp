@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "localization/geometry.hpp"
+#include "localization/triangulation_fixtures.hpp"
 #include "test_tolerances.hpp"
 
 namespace totalsim::localization {
@@ -24,23 +25,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Bearings of the beacons seen from (p, theta), counter-clockwise, computed here with std::atan2
-/// independently of ExactBearings; not wrapped (any multiple of 2*pi is allowed).
-BearingTriplet TrueBearings(const BeaconTriplet& b, const Eigen::Vector2d& p, double theta) {
-  BearingTriplet phi{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    phi[i] = std::atan2(b[i].y() - p.y(), b[i].x() - p.x()) - theta;
-  }
-  return phi;
-}
-
-/// Largest distance between two beacons (m).
-double Spread(const BeaconTriplet& b) {
-  return std::max({(b[0] - b[1]).norm(), (b[1] - b[2]).norm(), (b[2] - b[0]).norm()});
-}
-
-/// |a - b| modulo 2*pi, in [0, pi].
-double AngleDist(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
+using testing::AngleDist;
+using testing::Spread;
+using testing::TrueBearings;
 
 /// The paper's D, straight from Algorithm 1 (steps 1-5) in metres, with std::tan: no scaling and
 /// none of the solver's helpers.
