@@ -113,28 +113,26 @@ BENCHMARK(BM_TotalBatch)
     ->Arg(1)
     ->Arg(2);
 
-void BM_CircleIntersection(benchmark::State& state) {
+/// One baseline method over every precomputed pose.
+template <TriangulationResult (*kMethod)(const BeaconTriplet&, const BearingTriplet&,
+                                         SensorRotation)>
+void BenchBaseline(benchmark::State& state) {
   const PoseSet& set = Poses();
   for (auto _ : state) {
     for (const BearingTriplet& phi : set.triplets) {
-      TriangulationResult r = TriangulateCircleIntersection(kConfig1, phi);
+      TriangulationResult r = kMethod(kConfig1, phi, SensorRotation::kCounterClockwise);
       benchmark::DoNotOptimize(r);
     }
   }
   Report(state);
+}
+
+void BM_CircleIntersection(benchmark::State& state) {
+  BenchBaseline<TriangulateCircleIntersection>(state);
 }
 BENCHMARK(BM_CircleIntersection)->Unit(benchmark::kMillisecond);
 
-void BM_Tienstra(benchmark::State& state) {
-  const PoseSet& set = Poses();
-  for (auto _ : state) {
-    for (const BearingTriplet& phi : set.triplets) {
-      TriangulationResult r = TriangulateTienstra(kConfig1, phi);
-      benchmark::DoNotOptimize(r);
-    }
-  }
-  Report(state);
-}
+void BM_Tienstra(benchmark::State& state) { BenchBaseline<TriangulateTienstra>(state); }
 BENCHMARK(BM_Tienstra)->Unit(benchmark::kMillisecond);
 
 void BM_CReference(benchmark::State& state) {

@@ -35,18 +35,23 @@ void Report(benchmark::State& state, double sim_s, double steps) {
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
 }
 
-/// The run as `totalsim run` does it, without the files.
-void BM_SquareLoop60s(benchmark::State& state) {
-  const Scenario scenario = DefaultScenario();
+/// Runs the scenario once per iteration and reports the real-time factor and steps per second.
+void RunAndReport(benchmark::State& state, const Scenario& scenario, const RunOptions& options) {
   double sim_s = 0.0;
   double steps = 0.0;
   for (auto _ : state) {
-    const RunSummary summary = RunScenario(scenario);
+    const RunSummary summary = RunScenario(scenario, options);
     benchmark::DoNotOptimize(summary.final_state_hash);
     sim_s += summary.sim_time_s;
     steps += static_cast<double>(summary.steps);
   }
   Report(state, sim_s, steps);
+}
+
+/// The run as `totalsim run` does it, without the files.
+void BM_SquareLoop60s(benchmark::State& state) {
+  const Scenario scenario = DefaultScenario();
+  RunAndReport(state, scenario, {});
 }
 BENCHMARK(BM_SquareLoop60s)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
@@ -55,15 +60,7 @@ void BM_SquareLoop60sNoSensor(benchmark::State& state) {
   Scenario scenario = DefaultScenario();
   scenario.sensor.reset();
   scenario.expect = {};  // the fix criteria need a sensor
-  double sim_s = 0.0;
-  double steps = 0.0;
-  for (auto _ : state) {
-    const RunSummary summary = RunScenario(scenario);
-    benchmark::DoNotOptimize(summary.final_state_hash);
-    sim_s += summary.sim_time_s;
-    steps += static_cast<double>(summary.steps);
-  }
-  Report(state, sim_s, steps);
+  RunAndReport(state, scenario, {});
 }
 BENCHMARK(BM_SquareLoop60sNoSensor)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
@@ -73,15 +70,8 @@ void BM_SquareLoop60sWithOutput(benchmark::State& state) {
   RunOptions options;
   options.out_dir =
       std::filesystem::temp_directory_path() / ("totalsim_bench_" + std::to_string(::getpid()));
-  double sim_s = 0.0;
-  double steps = 0.0;
-  for (auto _ : state) {
-    const RunSummary summary = RunScenario(scenario, options);
-    sim_s += summary.sim_time_s;
-    steps += static_cast<double>(summary.steps);
-  }
+  RunAndReport(state, scenario, options);
   std::filesystem::remove_all(*options.out_dir);
-  Report(state, sim_s, steps);
 }
 BENCHMARK(BM_SquareLoop60sWithOutput)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli_support.hpp"
+#include "scenarios/loader_support.hpp"
 #include "scenarios/runner.hpp"
 #include "scenarios/scenario_loader.hpp"
 
@@ -32,14 +33,7 @@ constexpr const char* kClosedLoop =
     "sensor:\n"                                                    // 8
     "  rotation_hz: 10\n";                                         // 9
 
-std::string LoadError(const std::string& yaml, const std::vector<Override>& overrides = {}) {
-  try {
-    LoadScenarioString(yaml, "x.yaml", overrides);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::LoadError;
 
 TEST(ClosedLoopTest, AssumedBearingNoiseCombinesNoiseEncoderAndRayGrid) {
   sensor::SensorParams p;

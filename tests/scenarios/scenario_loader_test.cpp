@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "scenarios/loader_support.hpp"
+
 namespace totalsim::scenarios {
 namespace {
 
@@ -21,15 +23,7 @@ constexpr const char* kMinimal =
     "controller:\n"                            // 5
     "  waypoints: [[1.0, -1.0]]\n";            // 6
 
-/// The message of the ScenarioError that loading yaml (with overrides) throws; "" if none.
-std::string LoadError(const std::string& yaml, const std::vector<Override>& overrides = {}) {
-  try {
-    LoadScenarioString(yaml, "x.yaml", overrides);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::LoadError;
 
 TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsAndValidates) {
   int count = 0;
