@@ -15,14 +15,30 @@ option(TOTALSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TOTALSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TOTALSIM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TOTALSIM_WERROR "Treat warnings as errors" OFF)
+option(TOTALSIM_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang; preset fuzz)" OFF)
+set(TOTALSIM_TEST_PREFIX "" CACHE STRING
+    "Prefix of every ctest name (the asan preset uses asan. so that one ctest run can hold both trees)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TotalsimWarnings)
 include(TotalsimDependencies)
 
-if(TOTALSIM_SANITIZE)
+if(TOTALSIM_SANITIZE OR TOTALSIM_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # The sanitizers' default options (halt on the first error, LeakSanitizer's suppression of
+  # libOSMesa's own leak) are compiled into every executable: a sanitized totalsim behaves the
+  # same under ctest, when a test spawns it, and when a user runs it, without any environment.
+  add_library(totalsim_sanitizer_defaults STATIC cmake/sanitizer_defaults.cpp)
+  link_libraries(totalsim_sanitizer_defaults)
+  add_link_options(-Wl,--undefined=__asan_default_options)
+endif()
+if(TOTALSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TOTALSIM_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # Coverage instrumentation for libFuzzer in every library; only fuzz_* executables link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Components, bottom-up: localization is pure math on Eigen (usable on a real robot);
@@ -35,9 +51,14 @@ add_subdirectory(render)
 add_subdirectory(scenarios)
 add_subdirectory(apps/totalsim)
 
-if(TOTALSIM_BUILD_TESTS)
+if(TOTALSIM_BUILD_TESTS OR TOTALSIM_FUZZ)
   enable_testing()
+endif()
+if(TOTALSIM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(TOTALSIM_BUILD_TESTS OR TOTALSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(TOTALSIM_BUILD_BENCH)
   add_subdirectory(bench)

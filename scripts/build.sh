@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds one CMake preset (default: release) after installing what is missing.
-# Usage: scripts/build.sh [release|debug|asan]
+# Usage: scripts/build.sh [release|debug|asan|fuzz]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"

@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libfreetype-dev fonts-dejavu-core
   gnuplot-nox parallel
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()

@@ -1,12 +1,34 @@
 #!/usr/bin/env bash
-# Builds the release preset and runs every test (unit, CLI and scenario tests) with ctest.
+# Builds and runs every test, in one ctest run over three build trees:
+#   release  unit, CLI and scenario tests (-O3, the build users run);
+#   asan     the same tests under AddressSanitizer + UndefinedBehaviorSanitizer (names asan.*),
+#            plus the release-vs-asan trajectory comparison (asan.builds.identical_trajectories);
+#   fuzz     libFuzzer targets (clang-14): kept crash inputs, then a short fuzz run each (fuzz.*).
+# TOTALSIM_TEST_BUILDS="release" (or any subset) narrows it for a quick local run.
 # The last line printed is ctest's summary line ("100% tests passed, 0 tests failed out of N").
 set -uo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh release || exit $?
+builds="${TOTALSIM_TEST_BUILDS:-release asan fuzz}"
+for preset in $builds; do
+  case "$preset" in
+    release | asan | fuzz) ;;
+    *) echo "test.sh: TOTALSIM_TEST_BUILDS: unknown build '$preset' (allowed: release asan fuzz)" >&2
+       exit 2 ;;
+  esac
+  echo "== building $preset"
+  scripts/build.sh "$preset" || exit $?
+done
+
+# One ctest run over all the trees: one schedule for both cores, one summary line.
+mkdir -p build/all
+{
+  echo "# Written by scripts/test.sh: the build trees it tests in one ctest run."
+  for preset in $builds; do echo "subdirs(\"$PWD/build/$preset\")"; done
+} > build/all/CTestTestfile.cmake
+
 jobs="$(nproc 2>/dev/null || echo 2)"
-log="build/release/ctest.log"
-ctest --preset release -j "$jobs" --timeout 600 2>&1 | tee "$log"
+log="build/all/ctest.log"
+ctest --test-dir build/all -j "$jobs" --timeout 900 --output-on-failure 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 # ctest prints its timing and the list of disabled tests after the summary line; repeat the
 # summary so that it closes the output, as CI reads it.

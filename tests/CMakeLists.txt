@@ -8,7 +8,7 @@ function(totalsim_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
+  gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 TEST_PREFIX "${TOTALSIM_TEST_PREFIX}${name}."
                        PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
@@ -36,3 +36,15 @@ foreach(component localization sim robot sensor scenarios render apps)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# Determinism across builds: the same scenario and seed through another build's totalsim (the
+# asan preset points at the release build) must give byte-identical trajectories.
+set(TOTALSIM_REFERENCE_CLI "" CACHE FILEPATH
+    "totalsim binary of another build to compare trajectories with (test builds.identical_trajectories)")
+if(TOTALSIM_REFERENCE_CLI)
+  add_test(NAME ${TOTALSIM_TEST_PREFIX}builds.identical_trajectories
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/builds/compare_runs.sh ${TOTALSIM_REFERENCE_CLI}
+                   $<TARGET_FILE:totalsim> ${PROJECT_SOURCE_DIR}/scenarios/square_loop.yaml 60)
+  set_tests_properties(${TOTALSIM_TEST_PREFIX}builds.identical_trajectories PROPERTIES
+                       LABELS "scenario;determinism" SKIP_RETURN_CODE 77)
+endif()

@@ -1,0 +1,60 @@
+# Fuzz targets. Each target is one source defining LLVMFuzzerTestOneInput, built two ways:
+# - with clang and TOTALSIM_FUZZ=ON (preset `fuzz`): a libFuzzer binary fuzz_<name>, and the
+#   ctest tests fuzz.<name>.regressions (every kept crash input and seed, once) and
+#   fuzz.<name>.short (TOTALSIM_FUZZ_SECONDS of fuzzing from the seed corpus, fixed seed);
+# - in every other build (release, asan): a replay binary replay_<name> that runs the same
+#   function over fuzz/corpus/<name>/ and fuzz/regressions/<name>/ (test fuzz_replay.<name>),
+#   so that the crash inputs stay regression tests under GCC and its sanitizers too.
+# Crash inputs found by a fuzz run are written to build/<preset>/fuzz/artifacts/<name>/.
+set(TOTALSIM_FUZZ_SECONDS 15 CACHE STRING "Length of each short fuzz run of the test suite (s)")
+
+if(TOTALSIM_FUZZ)
+  add_custom_target(fuzz_targets)
+else()
+  add_library(totalsim_fuzz_replay_main STATIC replay_main.cpp)
+  target_link_libraries(totalsim_fuzz_replay_main PRIVATE totalsim_warnings)
+endif()
+
+function(totalsim_fuzz_target name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  set(_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set(_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  file(MAKE_DIRECTORY ${_corpus} ${_regressions})
+  if(TOTALSIM_FUZZ)
+    set(_exe fuzz_${name})
+    add_executable(${_exe} ${ARG_SOURCES})
+    target_link_libraries(${_exe} PRIVATE ${ARG_DEPS} totalsim_warnings)
+    target_link_options(${_exe} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_targets ${_exe})
+    set(_artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name}/)
+    set(_work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+    file(MAKE_DIRECTORY ${_artifacts} ${_work})
+    set(_options -rss_limit_mb=2048 -timeout=20 -artifact_prefix=${_artifacts})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+      list(APPEND _options -dict=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+    endif()
+    add_test(NAME fuzz.${name}.regressions
+             COMMAND ${_exe} ${_options} -runs=0 ${_regressions} ${_corpus})
+    # The work corpus lives in the build tree: a fuzz run never writes into the sources.
+    add_test(NAME fuzz.${name}.short
+             COMMAND ${_exe} ${_options} -seed=1 -max_total_time=${TOTALSIM_FUZZ_SECONDS}
+                     -print_final_stats=1 ${_work} ${_corpus} ${_regressions})
+    set_tests_properties(fuzz.${name}.regressions fuzz.${name}.short PROPERTIES LABELS fuzz)
+  else()
+    set(_exe replay_${name})
+    add_executable(${_exe} ${ARG_SOURCES})
+    target_link_libraries(${_exe} PRIVATE ${ARG_DEPS} totalsim_fuzz_replay_main totalsim_warnings)
+    add_test(NAME ${TOTALSIM_TEST_PREFIX}fuzz_replay.${name} COMMAND ${_exe} ${_regressions} ${_corpus})
+    set_tests_properties(${TOTALSIM_TEST_PREFIX}fuzz_replay.${name} PROPERTIES LABELS "unit;fuzz")
+  endif()
+endfunction()
+
+# The row parser and solver behind `totalsim triangulate`.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/triangulate_rows_fuzz.cpp AND TARGET totalsim_triangulate_rows)
+  totalsim_fuzz_target(triangulate_rows SOURCES triangulate_rows_fuzz.cpp
+                       DEPS totalsim_triangulate_rows)
+endif()
+# The scenario loader: YAML text and --set overrides.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario_loader_fuzz.cpp)
+  totalsim_fuzz_target(scenario_loader SOURCES scenario_loader_fuzz.cpp DEPS totalsim_scenarios)
+endif()
