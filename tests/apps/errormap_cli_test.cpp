@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -179,6 +180,19 @@ TEST_F(ErrormapCliTest, BadValuesExitTwoNamingTheOptionAndTheRange) {
   EXPECT_EQ(no_out.exit_code, 2);
   EXPECT_THAT(no_out.err, HasSubstr("--out"));
   EXPECT_FALSE(fs::exists(out + "/config1_sigma0.01deg.csv"));
+}
+
+TEST_F(ErrormapCliTest, UnwritableOutIsAnErrorNamingThePath) {
+  // A regular file where a directory should be: ENOTDIR even for root (chmod would not stop it).
+  const fs::path file = dir_ / "a_file";
+  WriteFile(file, "not a directory\n");
+  for (const fs::path& out : {file / "maps", file}) {
+    const CliResult run = Run({"--out", out.string(), "--step", "0.5", "--trials", "10", "--no-plots"});
+    EXPECT_EQ(run.exit_code, 2) << out;
+    EXPECT_THAT(run.err, HasSubstr(file.string())) << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  }
+  EXPECT_EQ(ReadFile(file), "not a directory\n");
 }
 
 }  // namespace

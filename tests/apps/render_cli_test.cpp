@@ -163,6 +163,35 @@ TEST_F(RenderCliTest, BadInputIsAOneLineErrorWithExitTwo) {
   EXPECT_TRUE(Pngs(run).empty());
 }
 
+TEST_F(RenderCliTest, DamagedRunFilesAndUnwritableOutAreOneLineErrors) {
+  const fs::path run = dir_ / "run";
+  ASSERT_EQ(RunShort(run, {"--no-render"}).exit_code, 0);
+  const std::string trajectory = ReadFile(run / "trajectory.csv");
+  const auto expect_error = [&](const std::string& what, const std::string& expected,
+                                const fs::path& out) {
+    SCOPED_TRACE(what);
+    const CliResult r = Cli({"render", run.string(), "--out", out.string(), "--size", "64x48"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr(expected));
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  const fs::path out = dir_ / "pictures";
+  // Cut in the middle of a row, as when the file vanished while it was being read: the error
+  // names the file and the line.
+  const std::size_t cut = trajectory.rfind('\n', trajectory.size() / 2) + 10;
+  WriteFile(run / "trajectory.csv", trajectory.substr(0, cut));
+  const std::string last_line =
+      std::to_string(std::count(trajectory.begin(), trajectory.begin() + cut, '\n') + 1);
+  expect_error("truncated", "trajectory.csv:" + last_line + ":", out);
+  WriteFile(run / "trajectory.csv", std::string("\x7f" "ELF\0\0\xff\xfe binary", 16));
+  expect_error("binary", "trajectory.csv:1:", out);
+  WriteFile(run / "trajectory.csv", trajectory);
+  const fs::path file = dir_ / "a_file";
+  WriteFile(file, "x");
+  expect_error("--out under a file", file.string(), file / "pictures");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(RenderCliTest, VideoWithoutFfmpegFailsBeforeAnyWork) {
   const fs::path out = dir_ / "run";
   const CliResult r = Cli({"run", std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml",
