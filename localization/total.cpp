@@ -12,6 +12,7 @@ namespace {
 
 using detail::BearingTrig;
 using detail::HeadingMode;
+using detail::KernelPath;
 using detail::LaneResult;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -33,17 +34,19 @@ bool Coincident(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - b).cwiseAbs().maxCoeff() <= tol;
 }
 
-[[gnu::always_inline]] inline double HeadingFor(HeadingEstimator estimator, const detail::BeaconFrame& f, double x, double y,
-                  double phi1, const BearingTrig& t) {
+[[gnu::always_inline]] inline double HeadingFor(HeadingEstimator estimator,
+                                                const detail::BeaconFrame& f,
+                                                const detail::LaneResult& lane, double phi1,
+                                                const BearingTrig& t) {
   switch (estimator) {
     case HeadingEstimator::kFirstBeacon:
-      return detail::Heading<HeadingMode::kFirstBeacon>(f, x, y, phi1, t);
+      return detail::Heading<HeadingMode::kFirstBeacon, KernelPath::kScalar>(f, lane, phi1, t);
     case HeadingEstimator::kCircularMean:
-      return detail::Heading<HeadingMode::kCircularMean>(f, x, y, phi1, t);
+      return detail::Heading<HeadingMode::kCircularMean>(f, lane, phi1, t);
     case HeadingEstimator::kDistanceWeightedMean:
       break;
   }
-  return detail::Heading<HeadingMode::kDistanceWeightedMean>(f, x, y, phi1, t);
+  return detail::Heading<HeadingMode::kDistanceWeightedMean, KernelPath::kScalar>(f, lane, phi1, t);
 }
 
 std::string EnumValue(std::uint8_t v) { return std::to_string(static_cast<unsigned>(v)); }
@@ -124,6 +127,11 @@ TotalSolver::TotalSolver(const BeaconTriplet& p_WBi, const TotalOptions& options
   f.ax1 = std::abs(f.x1), f.ay1 = std::abs(f.y1), f.ax3 = std::abs(f.x3), f.ay3 = std::abs(f.y3);
   f.ax1p3 = std::abs(f.x1p3), f.ay1p3 = std::abs(f.y1p3);
   f.ax3m1 = std::abs(f.x3m1), f.ay3m1 = std::abs(f.y3m1);
+  const double amax = std::max({f.ax1, f.ay1, f.ax3, f.ay3, f.ax1p3, f.ay1p3, f.ax3m1, f.ay3m1});
+  // Each of the four m-sums and |ux|, |uy|, |vx|, |vy| in Algorithm1 is at most
+  // 2 amax (1 + |T12| + |T23| + |T31|), so the exact bound is at most 16 amax^2 (1 + ...)^2; the
+  // factor 2 on top covers the rounding of both bounds.
+  f.d_bound_scale = 2.0 * 16.0 * detail::kDegenerateTol * amax * amax;
   f.collinear = std::abs(f.cross13) <=
                 detail::kCollinearTol * (std::abs(f.x1 * f.y3) + std::abs(f.x3 * f.y1));
   beacons_valid_ = true;
@@ -137,22 +145,27 @@ namespace {
 [[gnu::target_clones("arch=x86-64-v3", "default")]] TriangulationResult SolveOne(
     const detail::BeaconFrame& frame, const TotalOptions& options, const BearingTriplet& phi) {
   // A clockwise sensor measures -phi (paper III-B: the sign of every cot changes).
-  const double sign = options.rotation == SensorRotation::kClockwise ? -1.0 : 1.0;
-  double p1 = sign * phi[0], p2 = sign * phi[1], p3 = sign * phi[2];
-  if (!(std::isfinite(p1) && std::isfinite(p2) && std::isfinite(p3))) return InvalidResult();
+  double p1 = phi[0], p2 = phi[1], p3 = phi[2];
+  if (options.rotation == SensorRotation::kClockwise) p1 = -p1, p2 = -p2, p3 = -p3;
   // The rounding the bearings carry, from their magnitudes as given (before any reduction).
   const double tau = detail::LineThreshold(p1, p2, p3);
-  // Past ~2e15 rad an ulp of a bearing exceeds half a radian: no direction is left in it, every
-  // bearing difference is indistinguishable from 0 or pi, and no pose follows.
-  if (tau >= 1.0) return DegenerateResult();
-  if (std::max({std::abs(p1), std::abs(p2), std::abs(p3)}) > 0.5 * detail::kMaxSinCosArg) {
-    // Outside the polynomial's range: std::remainder removes the multiples of 2*pi exactly.
-    p1 = std::remainder(p1, kTwoPi);
-    p2 = std::remainder(p2, kTwoPi);
-    p3 = std::remainder(p3, kTwoPi);
+  // One test for the common case: the sum of the magnitudes (NaN or infinite if any bearing is)
+  // within half the polynomial's range means all three are finite and in range, and tau < 1.
+  constexpr double kHalfRange = 0.5 * detail::kMaxSinCosArg;
+  if (!(tau <= detail::kLineTol * (kHalfRange + detail::kPiDdHi))) {
+    if (!(std::isfinite(p1) && std::isfinite(p2) && std::isfinite(p3))) return InvalidResult();
+    // Past ~2e15 rad an ulp of a bearing exceeds half a radian: no direction is left in it,
+    // every bearing difference is indistinguishable from 0 or pi, and no pose follows.
+    if (tau >= 1.0) return DegenerateResult();
+    if (std::max({std::abs(p1), std::abs(p2), std::abs(p3)}) > kHalfRange) {
+      // Outside the polynomial's range: std::remainder removes the multiples of 2*pi exactly.
+      p1 = std::remainder(p1, kTwoPi);
+      p2 = std::remainder(p2, kTwoPi);
+      p3 = std::remainder(p3, kTwoPi);
+    }
   }
   const detail::BeaconFrame& f = frame;
-  const BearingTrig t = detail::ComputeTrig(p1, p2, p3);
+  const BearingTrig t = detail::ComputeTrigPaired(p1, p2, p3);
 
   LaneResult lane{};
   if (options.singularity == SingularityStrategy::kExactLimit) {
@@ -162,7 +175,7 @@ namespace {
     const int on_lines = int{on12} + int{on23} + int{on31};
     // On two beacon lines: at a beacon, or on the line of collinear beacons.
     if (on_lines >= 2 || (on_lines == 1 && f.collinear)) return DegenerateResult();
-    if (on_lines == 1) {
+    if (on_lines == 1) [[unlikely]] {
       // Algorithm 2 with (i, j, k) = (1, 2, 3), (2, 3, 1) or (3, 1, 2) for phi_12, phi_23 or
       // phi_31 at 0 or pi, and T = cot(phi_k - phi_j).
       detail::LimitResult r{};
@@ -173,9 +186,9 @@ namespace {
       } else {
         r = detail::Algorithm2(f.x3, f.y3, f.x1, f.y1, 0.0, 0.0, t.c12 / t.s12);
       }
-      lane = {r.x, r.y, 0.0, detail::kCodeOk};
+      lane = {r.x, r.y, 0.0, detail::kCodeOk, r.x, r.y, 1.0};
     } else {
-      lane = detail::Algorithm1(f, t, kInf);
+      lane = detail::Algorithm1<false, KernelPath::kScalar>(f, t, kInf);
     }
   } else {
     const double clamp = options.cot_clamp;
@@ -185,22 +198,23 @@ namespace {
     // Two cots clamped: the robot is within the clamp angle of two beacon lines, i.e. at a
     // beacon or on the line of collinear beacons, where no position is defined. Algorithm 1
     // would return a point ~cot_clamp spreads away with a tiny 1/|D| (false confidence).
-    const int clamped = int{saturated(t.s12, t.c12)} + int{saturated(t.s23, t.c23)} +
-                        int{saturated(t.s13, t.c13)};
+    const int clamped =
+        int{saturated(t.s12, t.c12)} + int{saturated(t.s23, t.c23)} + int{saturated(t.s13, t.c13)};
     if (clamped >= 2) return DegenerateResult();
-    lane = detail::Algorithm1(f, t, clamp);
+    lane = detail::Algorithm1<true, KernelPath::kScalar>(f, t, clamp);
   }
   if (lane.code != detail::kCodeOk) return DegenerateResult();
 
   TriangulationResult result;
   result.p_WB = {f.b2x + f.scale * lane.x, f.b2y + f.scale * lane.y};
-  result.theta_WB = HeadingFor(options.heading, f, lane.x, lane.y, p1, t);
+  result.theta_WB = HeadingFor(options.heading, f, lane, p1, t);
   result.inv_abs_d = lane.inv_abs_d;
-  // Safety net for extreme beacon scales: never a non-finite number with status ok.
-  if (!(result.p_WB.allFinite() && std::isfinite(result.theta_WB) &&
-        std::isfinite(result.inv_abs_d))) {
-    return DegenerateResult();
-  }
+  // Safety net for extreme beacon scales: never a non-finite number with status ok. x - x is 0
+  // for a finite x and NaN otherwise, so one comparison covers the four fields.
+  const double probe =
+      ((result.p_WB.x() - result.p_WB.x()) + (result.p_WB.y() - result.p_WB.y())) +
+      ((result.theta_WB - result.theta_WB) + (result.inv_abs_d - result.inv_abs_d));
+  if (!(probe == 0.0)) return DegenerateResult();
   result.status = TriangulationStatus::kOk;
   return result;
 }

@@ -113,6 +113,8 @@ class TotalSolver {
   const TotalOptions& options() const { return options_; }
   /// False when the beacons are coincident or non-finite.
   bool beacons_valid() const { return beacons_valid_; }
+  /// The beacon-only terms the kernels work from (for the kernel tests).
+  const detail::BeaconFrame& frame() const { return frame_; }
 
  private:
   BeaconTriplet p_WBi_;

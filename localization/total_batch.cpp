@@ -9,7 +9,10 @@
 // speculate a division or an ordered comparison, and leaves branches that stop vectorization);
 // without -fmath-errno sqrt is the bare instruction. Unlike -ffast-math, neither assumes NaN or
 // infinity away: the IsFinite checks keep their meaning and every result is the same double.
+// Clang ignores the pragma (and warns); its defaults already let it if-convert these selects.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("no-trapping-math", "no-math-errno")
+#endif
 
 #include "localization/detail/total_kernel.hpp"
 #include "localization/total.hpp"
@@ -62,8 +65,9 @@ template <HeadingMode kMode>
     const double p3 = sign * phi3[i];
     const detail::BearingTrig t = detail::ComputeTrig(p1, p2, p3);
     const double tau = detail::LineThreshold(p1, p2, p3);
-    const detail::LaneResult lane = detail::Algorithm1(f, t, clamp);
-    const double theta = detail::Heading<kMode>(f, lane.x, lane.y, p1, t);
+    const detail::LaneResult lane =
+        detail::Algorithm1<true, detail::KernelPath::kBatchLane>(f, t, clamp);
+    const double theta = detail::Heading<kMode>(f, lane, p1, t);
     const double x = f.b2x + f.scale * lane.x;
     const double y = f.b2y + f.scale * lane.y;
 
@@ -101,9 +105,12 @@ template <HeadingMode kMode>
   }
 }
 
-// One binary for every x86-64: the loader picks the widest clone the CPU supports.
+// One binary for every x86-64: the loader picks the widest clone the CPU supports. The clones are
+// the same micro-architecture levels as Solve's (x86-64-v3 and default), plus v4, all with FMA
+// exactly when Solve's clone has it: the contraction of a * b + c into one rounding then agrees,
+// and so do the two paths' numbers (a plain "avx2" clone has no FMA while Solve's v3 has).
 #define TOTALSIM_BATCH_KERNEL(name, mode)                                                       \
-  __attribute__((target_clones("avx512f", "avx2", "default"))) void name(                       \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void name(      \
       const KernelParams& params, const double* __restrict phi1, const double* __restrict phi2, \
       const double* __restrict phi3, double* __restrict x, double* __restrict y,                \
       double* __restrict theta, double* __restrict inv_abs_d, double* __restrict code,          \

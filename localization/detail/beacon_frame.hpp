@@ -18,7 +18,10 @@ struct BeaconFrame {
   double cross13 = 0;         ///< x1' y3' - x3' y1' (factor of T31 in k31', step 4)
   /// Absolute values of the terms above, for the rounding bound of D (|a b| = |a| |b| exactly).
   double ax1 = 0, ay1 = 0, ax3 = 0, ay3 = 0, ax1p3 = 0, ay1p3 = 0, ax3m1 = 0, ay3m1 = 0;
-  bool collinear = false;     ///< B1, B2, B3 on one line (to rounding)
+  /// 2 * 16 * kDegenerateTol * max(ax1, ..., ay3m1)^2: the cheap bound of D's rounding is
+  /// d_bound_scale * (1 + |T12| + |T23| + |T31|)^2 (see BoundMode::kCheapFirst).
+  double d_bound_scale = 0;
+  bool collinear = false;  ///< B1, B2, B3 on one line (to rounding)
 };
 
 }  // namespace totalsim::localization::detail

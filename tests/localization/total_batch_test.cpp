@@ -214,6 +214,53 @@ TEST_F(TotalSolverBatchTest, AgreesWithSolveOnMixedBatches) {
   }
 }
 
+TEST_F(TotalSolverBatchTest, SameStatusAcrossTheDegeneracySwitchOver) {
+  // Solve() tests D = 0 with a cheap bound first, the batch with the exact bound only: poses swept
+  // across the critic circle and towards a beacon line in small steps (where |D| crosses both
+  // bounds) must get the same status from both, and both statuses must occur.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  BeaconTriplet random_layout;
+  for (Eigen::Vector2d& bi : random_layout) bi = {30.0 + 5.0 * u(rng), -20.0 + 5.0 * u(rng)};
+  int ok = 0, degenerate = 0;
+  for (const BeaconTriplet& b : {kLayout, random_layout}) {
+    const Eigen::Vector2d a = b[0] - b[2], c = b[1] - b[2];
+    const double d = 2.0 * (a.x() * c.y() - a.y() * c.x());
+    const Eigen::Vector2d centre =
+        b[2] + Eigen::Vector2d(c.y() * a.squaredNorm() - a.y() * c.squaredNorm(),
+                               a.x() * c.squaredNorm() - c.x() * a.squaredNorm()) /
+                   d;
+    const double radius = (b[0] - centre).norm();
+    const double spread = Spread(b);
+    std::vector<BearingTriplet> phi;
+    for (int k = 0; k <= 180; ++k) {
+      const double gap = std::pow(10.0, -17.0 + k / 20.0);  // 1e-17 to 1e-8, 20 steps a decade
+      for (const double side : {-1.0, 1.0}) {
+        for (int i = 0; i < 3; ++i) {
+          const double ang = kPi * u(rng);
+          const Eigen::Vector2d dir(std::cos(ang), std::sin(ang));
+          phi.push_back(TrueBearings(b, centre + radius * (1.0 + side * gap) * dir, kPi * u(rng)));
+          const Eigen::Vector2d bi = b[i], bj = b[(i + 1) % 3];
+          const Eigen::Vector2d along = (bj - bi).normalized();
+          const Eigen::Vector2d normal(-along.y(), along.x());
+          phi.push_back(
+              TrueBearings(b, bi + 0.375 * (bj - bi) + side * gap * spread * normal, kPi * u(rng)));
+        }
+      }
+    }
+    const TotalSolver solver(b);
+    const BatchOutput out = RunBatch(solver, phi);
+    for (std::size_t k = 0; k < phi.size(); ++k) {
+      const TriangulationResult r = solver.Solve(phi[k]);
+      ok += r.ok();
+      degenerate += r.status == TriangulationStatus::kDegenerate;
+      ASSERT_TRUE(AgreesWithSolve(out, k, r, b)) << "element " << k;
+    }
+  }
+  EXPECT_GT(ok, 0);
+  EXPECT_GT(degenerate, 0);
+}
+
 TEST_F(TotalSolverBatchTest, InvalidBeaconsGiveInvalidEverywhere) {
   const BeaconTriplet coincident = {Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2),
                                     Eigen::Vector2d(3, 4)};

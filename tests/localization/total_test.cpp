@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "localization/detail/total_kernel.hpp"
 #include "localization/geometry.hpp"
 #include "localization/triangulation_fixtures.hpp"
 #include "test_tolerances.hpp"
@@ -330,6 +331,92 @@ TEST_F(TotalSolverTest, ApproachingTheCriticCircleRaisesInvAbsDUntilDegenerate) 
       }
     }
   }
+}
+
+/// Solve() decides D = 0 with a cheap bound first and computes the exact rounding bound of D only
+/// when |D| is near the cheap one (detail::KernelPath::kScalar); the batch kernel always uses the
+/// exact bound. Poses swept across the critic circle and towards a beacon line in small steps
+/// cross both switch-overs: the two kernels must take the same decision on every pose, and each
+/// of the three cases (the cheap bound decides; the exact bound says ok; the exact bound says
+/// degenerate) must occur, so that the comparison covers the fallback.
+TEST_F(TotalSolverTest, CheapDegeneracyBoundTakesTheExactBoundsDecision) {
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  int cheap = 0, exact_ok = 0, exact_degenerate = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const BeaconTriplet b = RandomBeacons(rng_);
+    const double spread = Spread(b);
+    const TotalSolver solver(b);
+    ASSERT_TRUE(solver.beacons_valid());
+    const detail::BeaconFrame& f = solver.frame();
+    const double theta = angle(rng_);
+    auto check = [&](const Eigen::Vector2d& p) -> ::testing::AssertionResult {
+      const BearingTriplet phi = TrueBearings(b, p, theta);
+      const detail::BearingTrig t = detail::ComputeTrig(phi[0], phi[1], phi[2]);
+      const double tau = detail::LineThreshold(phi[0], phi[1], phi[2]);
+      if (std::min({std::abs(t.s12), std::abs(t.s23), std::abs(t.s13)}) <= tau) {
+        return ::testing::AssertionSuccess();  // on a beacon line: Algorithm 2, no D
+      }
+      const detail::LaneResult exact =
+          detail::Algorithm1<false, detail::KernelPath::kBatchLane>(f, t, kInf);
+      const detail::LaneResult fast =
+          detail::Algorithm1<false, detail::KernelPath::kScalar>(f, t, kInf);
+      const double one_plus =
+          1.0 + ((std::abs(t.c12 / t.s12) + std::abs(t.c23 / t.s23)) + std::abs(t.c13 / t.s13));
+      // The claim behind the fast path: the cheap bound is at least twice the exact one. D's
+      // factors recomputed here from Algorithm 1, steps 2-5.
+      const double t12 = t.c12 / t.s12, t23 = t.c23 / t.s23, t31 = t.c13 / -t.s13;
+      const double x12 = f.x1 + t12 * f.y1, y12 = f.y1 - t12 * f.x1;
+      const double x23 = f.x3 - t23 * f.y3, y23 = f.y3 + t23 * f.x3;
+      const double x31 = f.x1p3 + t31 * f.y3m1, y31 = f.y1p3 - t31 * f.x3m1;
+      const bool swapped = std::abs(t23) > std::max(std::abs(t12), std::abs(t31));
+      const double ux = swapped ? x31 - x12 : x12 - x23, uy = swapped ? y31 - y12 : y12 - y23;
+      const double vx = swapped ? x12 - x23 : x23 - x31, vy = swapped ? y12 - y23 : y23 - y31;
+      const double err = detail::DRoundingBound(f, std::abs(t12), std::abs(t23), std::abs(t31),
+                                                swapped, ux, uy, vx, vy);
+      if (!(2.0 * detail::kDegenerateTol * err <= f.d_bound_scale * one_plus * one_plus)) {
+        return ::testing::AssertionFailure()
+               << "exact bound " << detail::kDegenerateTol * err << " above half the cheap bound "
+               << f.d_bound_scale * one_plus * one_plus;
+      }
+      if (std::abs(exact.d) > f.d_bound_scale * one_plus * one_plus) {
+        ++cheap;
+      } else if (exact.code == detail::kCodeOk) {
+        ++exact_ok;
+      } else {
+        ++exact_degenerate;
+      }
+      if (exact.code == fast.code &&
+          std::bit_cast<std::uint64_t>(exact.d) == std::bit_cast<std::uint64_t>(fast.d)) {
+        return ::testing::AssertionSuccess();
+      }
+      return ::testing::AssertionFailure()
+             << "exact bound: code " << exact.code << ", D " << exact.d << "; cheap first: code "
+             << fast.code << ", D " << fast.d << "; cheap bound "
+             << f.d_bound_scale * one_plus * one_plus;
+    };
+    const auto [centre, radius] = CriticCircle(b);
+    const Eigen::Vector2d dir = Eigen::Rotation2Dd(angle(rng_)) * Eigen::Vector2d::UnitX();
+    const int i = trial % 3;
+    const Eigen::Vector2d bi = b[i], bj = b[(i + 1) % 3];
+    const Eigen::Vector2d normal = Eigen::Rotation2Dd(kPi / 2) * (bj - bi).normalized();
+    for (int k = 0; k <= 180; ++k) {
+      const double gap = std::pow(10.0, -17.0 + k / 20.0);  // 1e-17 to 1e-8, 20 steps a decade
+      for (const double side : {-1.0, 1.0}) {
+        ASSERT_TRUE(check(centre + radius * (1.0 + side * gap) * dir))
+            << "trial " << trial << " critic circle, gap " << side * gap;
+        ASSERT_TRUE(check(bi + 0.375 * (bj - bi) + side * gap * spread * normal))
+            << "trial " << trial << " beacon line, offset " << side * gap;
+      }
+    }
+    for (int k = 0; k < 2000; ++k) {
+      ASSERT_TRUE(check(RandomPosition(rng_, b))) << "trial " << trial << " random pose " << k;
+    }
+  }
+  EXPECT_GT(cheap, 0);
+  EXPECT_GT(exact_ok, 0);
+  EXPECT_GT(exact_degenerate, 0);
+  std::printf("[ INFO     ] cheap bound decided %d poses, exact bound %d ok, %d degenerate\n",
+              cheap, exact_ok, exact_degenerate);
 }
 
 TEST_F(TotalSolverTest, ExactlyConcyclicIsDegenerateOrFlaggedUnreliable) {
@@ -677,6 +764,51 @@ TEST_F(TotalSolverTest, SameInputGivesBitIdenticalResults) {
       EXPECT_EQ(bits(first), bits(TotalSolver(b, Options(s)).Solve(phi)));
       EXPECT_EQ(bits(first), bits(Triangulate(b, phi, Options(s))));
     }
+  }
+}
+
+/// Solve() evaluates the two SinCos of a triplet in one Double2, and atan2 in lane 0 of a Double2
+/// with atan(k/4) from a table; the batch loop uses the double versions. Same numbers bit for bit,
+/// so that the two paths agree; atan2 also against std::atan2, signs of zero included.
+TEST(TotalKernelTest, PairedMathMatchesTheLaneMathBitForBit) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> kind(0, 3);
+  auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  for (int n = 0; n < 100000; ++n) {
+    const double scale = std::pow(10.0, 5.0 * u(rng));
+    const double p1 = scale * u(rng), p2 = scale * u(rng), p3 = scale * u(rng);
+    if (std::max({std::abs(p1), std::abs(p2), std::abs(p3)}) <= 0.5 * detail::kMaxSinCosArg) {
+      const detail::BearingTrig a = detail::ComputeTrig(p1, p2, p3);
+      const detail::BearingTrig b = detail::ComputeTrigPaired(p1, p2, p3);
+      ASSERT_TRUE(bits(a.s12) == bits(b.s12) && bits(a.c12) == bits(b.c12) &&
+                  bits(a.s23) == bits(b.s23) && bits(a.c23) == bits(b.c23) &&
+                  bits(a.s13) == bits(b.s13) && bits(a.c13) == bits(b.c13))
+          << "bearings " << p1 << ", " << p2 << ", " << p3;
+    }
+    // Exact multiples of each other, zeros of both signs and ordinary values.
+    double y = scale * u(rng), x = scale * u(rng);
+    switch (kind(rng)) {
+      case 0:
+        y = x * (0.125 * static_cast<int>(8.0 * u(rng)));
+        break;
+      case 1:
+        y = u(rng) < 0 ? -0.0 : 0.0;
+        break;
+      case 2:
+        x = u(rng) < 0 ? -0.0 : 0.0;
+        break;
+      default:
+        break;
+    }
+    const double lane = detail::Atan2(y, x);
+    const double paired =
+        detail::Atan2<detail::Double2, true>(detail::Double2{y, x}, detail::Double2{x, y})[0];
+    ASSERT_EQ(bits(lane), bits(paired)) << "atan2(" << y << ", " << x << ")";
+    const double ref = std::atan2(y, x);
+    ASSERT_LE(std::abs(lane - ref), 4.0 * std::numeric_limits<double>::epsilon() * std::abs(ref))
+        << "atan2(" << y << ", " << x << ")";
+    ASSERT_EQ(std::signbit(lane), std::signbit(ref)) << "atan2(" << y << ", " << x << ")";
   }
 }
 
