@@ -207,6 +207,8 @@ class ClosedLoopObserver final : public RunObserver {
     state.sensor_beam_rad = sensor_.beam_angle_rad();
     state.sensor_range_m = sensor_range_m_;
     state.rejected_fixes_W = rejected_W_;
+    state.fixes_accepted = localizer_.counters().fixes_accepted;
+    state.fixes_rejected = localizer_.counters().fixes_rejected;
   }
 
   /// Keeps the latest kMaxRejectedShown rejected fixes for pictures (bounded for long runs).

@@ -1,5 +1,6 @@
 #include "scenarios/run_output.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
@@ -17,11 +18,18 @@ constexpr std::size_t kFileBufferBytes = 1 << 16;
 
 std::filesystem::path CreatedDirectory(const std::filesystem::path& dir) {
   std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(dir, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
+    throw OutputError("cannot create the output directory " + dir.string() +
+                      ": it exists and is not a directory");
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
     throw OutputError("cannot create the output directory " + dir.string() + ": " +
                       (ec ? ec.message() : "a file of that name exists"));
   }
+  RemoveStaleTemporaries(dir);
+  RemoveStaleTemporaries(dir / "frames");
   return dir;
 }
 
@@ -49,7 +57,8 @@ AtomicFile::AtomicFile(std::filesystem::path final_path) : final_path_(std::move
   temp_path_ = final_path_.parent_path() / temp_name;
   file_ = std::fopen(temp_path_.c_str(), "wb");
   if (file_ == nullptr) {
-    throw OutputError("cannot write " + temp_path_.string() + ": " + std::strerror(errno));
+    throw OutputError("cannot write " + final_path_.string() + " (creating its temporary file " +
+                      temp_name + "): " + std::strerror(errno));
   }
   std::setvbuf(file_, nullptr, _IOFBF, kFileBufferBytes);
 }
@@ -64,7 +73,8 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::Write(std::string_view bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
-    throw OutputError("cannot write " + temp_path_.string() + ": " + std::strerror(errno));
+    throw OutputError("cannot write " + final_path_.string() + ": " + std::strerror(errno) +
+                      " (nothing was replaced)");
   }
 }
 
@@ -76,7 +86,8 @@ void AtomicFile::Commit() {
   std::error_code ec;
   if (!flushed || !closed) {
     std::filesystem::remove(temp_path_, ec);
-    throw OutputError("cannot write " + temp_path_.string() + ": " + std::strerror(saved_errno));
+    throw OutputError("cannot write " + final_path_.string() + ": " +
+                      std::strerror(saved_errno) + " (nothing was replaced)");
   }
   std::filesystem::rename(temp_path_, final_path_, ec);
   if (ec) {
@@ -84,6 +95,34 @@ void AtomicFile::Commit() {
     throw OutputError("cannot rename " + temp_path_.string() + " to " + final_path_.string() +
                       ": " + ec.message());
   }
+}
+
+long TemporaryFileOwner(const std::string& name) {
+  const std::string_view marker = ".tmp-";
+  const std::size_t at = name.rfind(marker);
+  if (at == std::string::npos || at == 0) return -1;
+  const std::size_t digits = at + marker.size();
+  if (digits == name.size() || digits + 10 < name.size()) return -1;
+  long pid = 0;
+  const auto [end, ec] = std::from_chars(name.data() + digits, name.data() + name.size(), pid);
+  if (ec != std::errc() || end != name.data() + name.size() || pid <= 0) return -1;
+  return pid;
+}
+
+int RemoveStaleTemporaries(const std::filesystem::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  std::filesystem::directory_iterator it(dir, ec);
+  if (ec) return 0;
+  for (const std::filesystem::directory_entry& entry : it) {
+    const long pid = TemporaryFileOwner(entry.path().filename().string());
+    if (pid < 0 || pid == static_cast<long>(::getpid())) continue;
+    if (!entry.is_regular_file(ec)) continue;
+    // EPERM: the process exists (another user's); only ESRCH says it is gone.
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    if (std::filesystem::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 void AppendNumber(std::string& out, double v) {
@@ -103,7 +142,8 @@ void AppendNumber(std::string& out, std::int64_t v) {
 }
 
 RunOutput::RunOutput(const std::filesystem::path& dir,
-                     const std::vector<std::string>& extra_columns)
+                     const std::vector<std::string>& extra_columns,
+                     const std::vector<ExtraFile>& extra_files)
     : dir_(CreatedDirectory(dir)),
       csv_(dir_ / "trajectory.csv"),
       true_tum_(dir_ / "true.tum"),
@@ -122,6 +162,10 @@ RunOutput::RunOutput(const std::filesystem::path& dir,
   true_tum_.Write(tum_header);
   estimate_tum_.Write(tum_header);
   odometry_tum_.Write(tum_header);
+  for (const ExtraFile& extra : extra_files) {
+    extra_files_.push_back(std::make_unique<AtomicFile>(dir_ / extra.name));
+    extra_files_.back()->Write(extra.bytes);
+  }
 }
 
 void RunOutput::WriteSample(const TrajectorySample& s, const std::vector<double>& extra) {
@@ -158,6 +202,7 @@ void RunOutput::Commit(std::string_view summary_json) {
   true_tum_.Commit();
   estimate_tum_.Commit();
   odometry_tum_.Commit();
+  for (const std::unique_ptr<AtomicFile>& extra : extra_files_) extra->Commit();
   summary_.Commit();
 }
 

@@ -3,10 +3,15 @@
 /// summary.json. Each is written under a temporary name in the same directory and renamed
 /// into place only when complete, so a reader never sees a half-written file; rows stream to
 /// disk during the run, so memory stays flat however long it is.
+///
+/// Temporary names: ".NAME.tmp-PID" (AtomicFile) and "NAME.tmp-PID" (render/png_io). A process
+/// killed outright (SIGKILL, power loss) leaves them behind; RemoveStaleTemporaries() deletes
+/// those whose process is gone, and every reader here ignores them.
 
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -26,24 +31,37 @@ class OutputError : public std::runtime_error {
 /// Commit(). Destroying it uncommitted removes the temporary file.
 class AtomicFile {
  public:
-  /// Creates DIR/.NAME.tmp-PID. Throws OutputError naming the path when that fails.
+  /// Creates DIR/.NAME.tmp-PID. Throws OutputError naming the final path, the temporary one
+  /// and the reason (strerror) when that fails.
   explicit AtomicFile(std::filesystem::path final_path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  /// Appends bytes. Throws OutputError on a write error (disk full, ...).
+  /// Appends bytes. Throws OutputError naming the final path and the reason on a write error
+  /// (disk full, file size limit, ...); the final path is then left as it was.
   void Write(std::string_view bytes);
-  /// Flushes, closes and renames onto the final path. Throws OutputError on failure.
+  /// Flushes, closes and renames onto the final path. Throws OutputError on failure, after
+  /// removing the temporary file; the final path is then left as it was.
   void Commit();
 
   const std::filesystem::path& final_path() const { return final_path_; }
+  const std::filesystem::path& temp_path() const { return temp_path_; }
 
  private:
   std::filesystem::path final_path_;
   std::filesystem::path temp_path_;
   std::FILE* file_ = nullptr;
 };
+
+/// The process id in a temporary file name "[.]NAME.tmp-PID", or -1 when name is not one.
+long TemporaryFileOwner(const std::string& name);
+
+/// Deletes the regular files of dir named as temporaries ("[.]NAME.tmp-PID") whose process no
+/// longer exists (kill(PID, 0) fails with ESRCH): leftovers of a killed run. Temporaries of live
+/// processes (another shard writing into the same directory) and of this process are kept.
+/// Returns how many were deleted; a missing or unreadable dir deletes nothing.
+int RemoveStaleTemporaries(const std::filesystem::path& dir);
 
 /// Appends the shortest decimal text that reads back as exactly v (std::to_chars); "nan",
 /// "inf" and "-inf" for non-finite values.
@@ -69,15 +87,27 @@ inline constexpr const char* kTrajectoryColumns[] = {
 /// The streaming writers of one run directory.
 class RunOutput {
  public:
-  /// Creates dir (and its parents) and opens every file under its temporary name.
-  /// extra_columns are appended to the trajectory.csv header. Throws OutputError.
-  RunOutput(const std::filesystem::path& dir, const std::vector<std::string>& extra_columns);
+  /// A file of the run directory whose whole content is known before the run (scenario.yaml).
+  struct ExtraFile {
+    std::string name;
+    std::string bytes;
+  };
+
+  /// Creates dir (and its parents), deletes its stale temporaries (and those of dir/frames)
+  /// and opens every file under its temporary name, extra_files written in full already.
+  /// extra_columns are appended to the trajectory.csv header. Throws OutputError naming the
+  /// path and the reason: dir exists and is not a directory, a parent is a file, no
+  /// permission, disk full.
+  RunOutput(const std::filesystem::path& dir, const std::vector<std::string>& extra_columns,
+            const std::vector<ExtraFile>& extra_files = {});
 
   /// Writes one trajectory.csv row and one line of each TUM file. extra holds the values of
   /// the extra columns, in order (same length as extra_columns).
   void WriteSample(const TrajectorySample& sample, const std::vector<double>& extra);
 
-  /// Writes summary.json and renames every file into place.
+  /// Writes summary.json and renames every file into place: trajectory.csv, the TUM files,
+  /// the extra files, summary.json last (so a summary.json at least as new as trajectory.csv
+  /// means the whole set was renamed).
   void Commit(std::string_view summary_json);
 
  private:
@@ -87,6 +117,7 @@ class RunOutput {
   AtomicFile true_tum_;
   AtomicFile estimate_tum_;
   AtomicFile odometry_tum_;
+  std::vector<std::unique_ptr<AtomicFile>> extra_files_;
   AtomicFile summary_;
 };
 

@@ -121,6 +121,14 @@ std::string HexHash(std::uint64_t hash) {
 
 }  // namespace
 
+RunInterrupted::RunInterrupted(double t_s, double duration_s)
+    : std::runtime_error([&] {
+        char text[128];
+        std::snprintf(text, sizeof text, "interrupted at t = %.3f s of %.3f s", t_s, duration_s);
+        return std::string(text);
+      }()),
+      t_s_(t_s) {}
+
 std::int64_t StepCount(const Scenario& scenario) {
   return std::llround(scenario.duration_s / scenario.physics.step_s);
 }
@@ -172,6 +180,11 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   for (const auto& o : built_in) observers.push_back(o.get());
   observers.insert(observers.end(), options.observers.begin(), options.observers.end());
 
+  const auto stop_requested = [&options] {
+    return options.stop != nullptr && options.stop->load(std::memory_order_relaxed);
+  };
+  if (stop_requested()) throw RunInterrupted(0.0, scenario.duration_s);
+
   // Open the output first: an unwritable directory fails before any simulation work.
   std::unique_ptr<RunOutput> output;
   if (options.out_dir) {
@@ -179,7 +192,9 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
     for (const RunObserver* o : observers) {
       for (std::string& c : o->ExtraColumns()) extra_columns.push_back(std::move(c));
     }
-    output = std::make_unique<RunOutput>(*options.out_dir, extra_columns);
+    std::vector<RunOutput::ExtraFile> extra_files;
+    for (const auto& [name, bytes] : options.extra_files) extra_files.push_back({name, bytes});
+    output = std::make_unique<RunOutput>(*options.out_dir, extra_columns, extra_files);
   }
 
   sim::World world(scenario.physics, scenario.arena, scenario.beacons);
@@ -218,6 +233,10 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (options.progress) progress.emplace(static_cast<double>(steps) * world.step_s());
   const Clock::time_point start = Clock::now();
   for (std::int64_t k = 0; k < steps; ++k) {
+    if (stop_requested()) {
+      if (progress) std::fputc('\n', stderr);
+      throw RunInterrupted(state.t_s, static_cast<double>(steps) * world.step_s());
+    }
     const Pose2* feedback = &state.X_WB_odom;
     if (scenario.controller.feedback == robot::FeedbackSource::kTruth) feedback = &state.X_WB_true;
     if (scenario.controller.feedback == robot::FeedbackSource::kEstimate)

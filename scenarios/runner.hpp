@@ -15,12 +15,15 @@
 ///      sample and a row is written.
 /// Sensors, localizers and renderers plug in as RunObserver objects; the loop does not change.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "localization/geometry.hpp"
@@ -93,6 +96,10 @@ struct RunState {
   std::optional<double> sensor_beam_rad;
   double sensor_range_m = 0.0;
   std::span<const Eigen::Vector2d> rejected_fixes_W;
+  /// The localizer's fix counters so far, published by the closed loop when a sensor runs
+  /// (0 without one): fixes fused into the estimate, and fixes rejected by its gates.
+  std::int64_t fixes_accepted = 0;
+  std::int64_t fixes_rejected = 0;
 };
 
 /// A plug-in of the run loop (sensor, localizer, renderer, probes in tests). Every hook has an
@@ -122,12 +129,30 @@ struct RunOptions {
   bool progress = false;
   /// Plug-ins, called in this order; not owned, must outlive the call.
   std::vector<RunObserver*> observers;
+  /// When set (e.g. by a SIGINT handler), the run stops at the next physics step and throws
+  /// RunInterrupted; nothing of it is left in out_dir. Read once per step, never written.
+  const std::atomic<bool>* stop = nullptr;
+  /// More files of the run directory whose content is known before the run (`totalsim run`'s
+  /// scenario.yaml): written and renamed into place together with the run's own files.
+  std::vector<std::pair<std::string, std::string>> extra_files;
 };
 
-/// Runs the scenario. Throws ValidationError on an invalid scenario and OutputError (before
-/// the first step) when out_dir cannot be created or written. With out_dir, every file is
-/// written under a temporary name and renamed into place at the end; on an exception nothing
-/// is left behind.
+/// A run stopped by RunOptions::stop. what() says at which simulated time.
+class RunInterrupted : public std::runtime_error {
+ public:
+  RunInterrupted(double t_s, double duration_s);
+  double t_s() const { return t_s_; }  ///< simulated time reached (s)
+
+ private:
+  double t_s_;
+};
+
+/// Runs the scenario. Throws ValidationError on an invalid scenario, OutputError (before
+/// the first step) when out_dir cannot be created or written, and RunInterrupted when
+/// options.stop is set before the last step. With out_dir, every file is written under a
+/// temporary name and renamed into place at the end; on an exception none of them is left
+/// behind (files of an earlier run in out_dir stay as they were). A stop request that comes
+/// after the last step is not seen: the files are then renamed into place as usual.
 RunSummary RunScenario(const Scenario& scenario, const RunOptions& options = {});
 
 /// Number of physics steps of a run: duration_s / step_s, rounded to the nearest integer.

@@ -257,6 +257,9 @@ std::string RunGnuplot(const fs::path& dir) {
   const pid_t pid = ::fork();
   if (pid < 0) return "cannot start gnuplot: plots skipped";
   if (pid == 0) {
+    // Its own process group: a Ctrl-C at the terminal (meant for us) does not cut a PNG short;
+    // the plots take a second or two, then the sweep returns.
+    ::setpgid(0, 0);
     if (::chdir(dir.c_str()) != 0) ::_exit(127);
     ::execl(gnuplot->c_str(), "gnuplot", "plots.gp", static_cast<char*>(nullptr));
     ::_exit(127);
@@ -644,11 +647,25 @@ SweepResult RunSweep(const SweepOptions& options) {
     }
   }
 
-  // The sweep directory: a new one, or the same sweep resumed.
+  // The sweep directory: a new one, or the same sweep resumed. Checked writable before any run,
+  // and cleared of the temporary files of a killed sweep.
   const fs::path& dir = options.out_dir;
   std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw SweepError("--out " + dir.string() + ": exists and is not a directory");
   fs::create_directories(dir / "runs", ec);
-  if (ec) throw SweepError(dir.string() + ": cannot create directory: " + ec.message());
+  if (ec)
+    throw SweepError("--out " + dir.string() + ": cannot create " + (dir / "runs").string() +
+                     ": " + ec.message());
+  for (const fs::path& d : {dir, dir / "runs", dir / "plots"}) {
+    RemoveStaleTemporaries(d);
+    if (d.filename() == "plots") continue;
+    try {
+      AtomicFile probe(d / "write-probe");  // removed again by its destructor
+    } catch (const OutputError& e) {
+      throw SweepError("--out " + dir.string() + ": not writable: " + e.what());
+    }
+  }
   const fs::path def_path = dir / "sweep.json";
   if (fs::exists(def_path)) {
     const SweepDefinition old = ReadDefinition(dir);
@@ -731,9 +748,21 @@ SweepResult RunSweep(const SweepOptions& options) {
   std::vector<std::thread> threads;
   for (unsigned t = 0; t < jobs; ++t) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  const std::string kept_note = [&] {
+    return std::to_string(result.skipped + done) + " of " + std::to_string(result.owned) +
+           " runs are finished and kept in " + (dir / "runs").string() +
+           "; fix the cause and run the same command again to resume";
+  }();
+  if (failure) {
+    try {
+      std::rethrow_exception(failure);
+    } catch (const std::exception& e) {
+      throw SweepError(std::string(e.what()) + " (" + kept_note + ")");
+    }
+  }
   result.ran = done;
-  result.interrupted = result.skipped + result.ran < result.owned;
+  result.interrupted = result.skipped + result.ran < result.owned ||
+                       (options.stop != nullptr && options.stop->load());
 
   if (!options.shard && !result.interrupted) {
     std::vector<json> run_jsons;
@@ -744,7 +773,11 @@ SweepResult RunSweep(const SweepOptions& options) {
       run_jsons.push_back(std::move(j));
     }
     if (static_cast<std::int64_t>(run_jsons.size()) == result.total) {
-      result.plot_note = WriteTables(def, std::move(run_jsons), dir, options.plots);
+      try {
+        result.plot_note = WriteTables(def, std::move(run_jsons), dir, options.plots);
+      } catch (const OutputError& e) {
+        throw SweepError(std::string(e.what()) + " (" + kept_note + ")");
+      }
       result.tables_written = true;
     }
   }

@@ -101,7 +101,9 @@ struct SweepOptions {
   std::optional<Shard> shard;
   bool force = false;  ///< replace a different sweep found in out_dir (its runs are deleted)
   bool plots = true;
-  /// Set (e.g. from a signal handler) to stop starting runs; runs in flight finish and are kept.
+  /// Set (e.g. from a signal handler) to stop: no new run starts, the runs in flight finish and
+  /// are kept (a run is never split), and the tables are not written (the resumed sweep writes
+  /// them).
   const std::atomic<bool>* stop = nullptr;
   /// Called after each finished run, serialised (never concurrently).
   std::function<void(const SweepProgress&)> on_run_done;
@@ -113,17 +115,21 @@ struct SweepResult {
   std::int64_t owned = 0;       ///< runs of this shard (= total without a shard)
   std::int64_t skipped = 0;     ///< found already finished in DIR/runs
   std::int64_t ran = 0;         ///< run by this invocation
-  bool interrupted = false;     ///< stop was set before every owned run finished
+  bool interrupted = false;     ///< stop was set before the runs and tables were done
   bool tables_written = false;  ///< results.csv etc. written (unsharded and complete)
   std::string plot_note;        ///< why plots were skipped, if they were
   double wall_time_s = 0.0;
 };
 
 /// Loads the scenario, validates every combination (throws SweepError "--param KEY=VALUE: ..."
-/// or "--set ...: ..." before any run), checks or writes DIR/sweep.json (throws SweepError on a
+/// or "--set ...: ..." before any run), checks that DIR and DIR/runs can be created and written
+/// (SweepError "--out DIR: ..." naming the reason), deletes the temporary files a killed sweep
+/// left there (RemoveStaleTemporaries), checks or writes DIR/sweep.json (throws SweepError on a
 /// different definition unless force), then runs the owned runs that have no DIR/runs/ID.json
 /// on a pool of threads. Each finished run is written atomically to DIR/runs/<ID>.json. Without
 /// a shard and when every run is present, the tables and plots are written (see WriteTables).
+/// A run or a table that cannot be written (disk full) throws SweepError naming the file and
+/// the reason, and how many runs are finished and kept for the resumed sweep.
 SweepResult RunSweep(const SweepOptions& options);
 
 /// Tables of a complete set of runs: writes DIR/results.csv (run_id, parameters, seed, every

@@ -9,7 +9,9 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/totalsim/command.hpp"
@@ -40,6 +42,8 @@ struct RunArgs {
 
 int Run(const RunArgs& args) {
   using namespace totalsim::scenarios;
+  // First, so that a signal at any point after start-up is a clean stop.
+  const StopOnSignals signals;
   if (!args.video.empty() && !FfmpegOnPath()) {
     std::cerr << "totalsim run: error: --video " << args.video
               << ": ffmpeg is not on PATH (install it, or use --frames alone)\n";
@@ -80,6 +84,9 @@ int Run(const RunArgs& args) {
   RunOptions options;
   options.out_dir = args.out_dir;
   options.scenario_file = args.scenario_file;
+  options.stop = signals.flag();
+  // Renamed into place with the run's other files: render needs both, from the same run.
+  options.extra_files.emplace_back("scenario.yaml", std::move(effective_yaml));
   const bool terminal = ::isatty(::fileno(stderr)) != 0;
   options.progress = !args.quiet && !args.no_progress && (args.progress || terminal);
 
@@ -98,14 +105,30 @@ int Run(const RunArgs& args) {
   RunSummary summary;
   try {
     summary = RunScenario(scenario, options);
-    AtomicFile yaml(std::filesystem::path(args.out_dir) / "scenario.yaml");
-    yaml.Write(effective_yaml);
-    yaml.Commit();
     if (!args.video.empty() && renderer) {
+      if (signals.flag()->load()) {
+        std::cerr << "totalsim run: interrupted by " << signals.signal_name()
+                  << " after the run: its files are complete in " << args.out_dir
+                  << ", the video was not assembled\n";
+        return signals.ExitStatus();
+      }
       AssembleVideo(std::filesystem::path(args.out_dir) / "frames", 1.0 / plan.frames_every_s,
                     args.video);
     }
+  } catch (const RunInterrupted& e) {
+    std::cerr << "totalsim run: " << e.what() << " by " << signals.signal_name()
+              << "; no partial file was written to " << args.out_dir
+              << " (files of an earlier run there are unchanged";
+    if (renderer && renderer->pictures() && !renderer->pictures()->written().empty()) {
+      std::cerr << "; the " << renderer->pictures()->written().size()
+                << " picture(s) drawn so far are complete";
+    }
+    std::cerr << ")\n";
+    return signals.signal() != 0 ? signals.ExitStatus() : kExitCheckFailed;
   } catch (const OutputError& e) {
+    std::cerr << "totalsim run: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::runtime_error& e) {  // a picture that cannot be written, ffmpeg failing
     std::cerr << "totalsim run: error: " << e.what() << "\n";
     return kExitUsage;
   }
@@ -126,6 +149,7 @@ int Run(const RunArgs& args) {
                   1e3 * pictures.render_wall_s());
     }
   }
+  if (!FlushStdout("run")) return kExitUsage;
   return summary.pass ? kExitOk : kExitCheckFailed;
 }
 
@@ -136,9 +160,12 @@ Command AddRunCommand(CLI::App& root) {
   Command command;
   command.app = root.add_subcommand(
       "run",
-      "Simulate a scenario and write DIR/trajectory.csv, true.tum, estimate.tum, odometry.tum and "
-      "summary.json. Exit 0 when the scenario's expect: criteria hold, 1 when one fails, 2 on bad "
-      "input.");
+      "Simulate a scenario and write DIR/trajectory.csv, true.tum, estimate.tum, odometry.tum, "
+      "summary.json and scenario.yaml, each complete or not at all. Exit 0 when the scenario's "
+      "expect: criteria hold, 1 when one fails, 2 on bad input or when DIR cannot be written "
+      "(the path and the reason on stderr), 128+N when stopped by signal N (130 SIGINT, 143 "
+      "SIGTERM): the run stops at the next step and leaves no partial file (a second signal "
+      "kills at once; its temporary files are deleted by the next run).");
   CLI::App& app = *command.app;
   app.add_option("scenario", args->scenario_file, "Scenario YAML file (see scenarios/README.md)")
       ->required();

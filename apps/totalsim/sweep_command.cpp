@@ -1,7 +1,6 @@
 // `totalsim sweep SCENARIO.yaml --param key=v1,v2 ... --seeds K --out DIR [--jobs N]
 // [--shard I/N] [--set k=v ...]` and `totalsim merge DIR... [--out DIR]`: parameter sweeps,
 // resumable and splittable over a cluster (docs/sweeps.md).
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -16,21 +15,6 @@ namespace totalsim::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_signal = 0;
-
-/// First SIGINT/SIGTERM: start no new run, let the runs in flight finish and keep them.
-/// Second: the default action (the finished runs are on disk already).
-extern "C" void OnStopSignal(int sig) {
-  if (g_stop.load()) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-    return;
-  }
-  g_signal = sig;
-  g_stop.store(true);
-}
 
 struct SweepArgs {
   std::string scenario_file;
@@ -47,6 +31,9 @@ struct SweepArgs {
 
 int RunSweepCommand(const SweepArgs& args) {
   using namespace totalsim::scenarios;
+  // The first SIGINT/SIGTERM stops the sweep: no new run starts, the runs in flight finish and
+  // are kept (docs/sweeps.md); a second one kills at once, losing only the runs in flight.
+  const StopOnSignals signals;
   SweepOptions options;
   options.scenario_file = args.scenario_file;
   options.sets = args.sets;
@@ -55,7 +42,7 @@ int RunSweepCommand(const SweepArgs& args) {
   options.jobs = args.jobs;
   options.force = args.force;
   options.plots = !args.no_plots;
-  options.stop = &g_stop;
+  options.stop = signals.flag();
   try {
     for (const std::string& p : args.params) options.params.push_back(ParseSweepParam(p));
     if (args.shard) options.shard = ParseShard(*args.shard);
@@ -71,32 +58,22 @@ int RunSweepCommand(const SweepArgs& args) {
     };
   }
 
-  struct sigaction action = {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  struct sigaction old_int = {}, old_term = {};
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
   SweepResult result;
   try {
     result = RunSweep(options);
   } catch (const std::exception& e) {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
     std::cerr << "totalsim sweep: error: " << e.what() << "\n";
     return kExitUsage;
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
 
   const std::string shard_text = args.shard ? " of shard " + *args.shard : "";
   if (result.interrupted) {
     std::fprintf(stderr,
-                 "totalsim sweep: interrupted: %lld of %lld runs%s finished and kept in %s/runs; "
-                 "run the same command again to resume\n",
-                 static_cast<long long>(result.skipped + result.ran),
+                 "totalsim sweep: interrupted by %s: %lld of %lld runs%s finished and kept in "
+                 "%s/runs (no partial file left); run the same command again to resume\n",
+                 signals.signal_name().c_str(), static_cast<long long>(result.skipped + result.ran),
                  static_cast<long long>(result.owned), shard_text.c_str(), args.out_dir.c_str());
-    return g_signal != 0 ? 128 + g_signal : kExitCheckFailed;
+    return signals.signal() != 0 ? signals.ExitStatus() : kExitCheckFailed;
   }
   if (!args.quiet) {
     std::printf("sweep: %lld runs%s (%lld already done, %lld run now) in %.2f s\n",
@@ -112,7 +89,7 @@ int RunSweepCommand(const SweepArgs& args) {
   }
   if (result.tables_written && !result.plot_note.empty() && options.plots)
     std::fprintf(stderr, "totalsim sweep: note: %s\n", result.plot_note.c_str());
-  return kExitOk;
+  return FlushStdout("sweep") ? kExitOk : kExitUsage;
 }
 
 struct MergeArgs {
@@ -161,7 +138,11 @@ Command AddSweepCommand(CLI::App& root) {
       "Run a scenario over the Cartesian product of --param values times --seeds seeds, in "
       "parallel and headless; writes DIR/runs/<id>.json per run, then DIR/results.csv, "
       "summary.csv, timing.csv and plots/. Resumable: rerun the same command after an "
-      "interruption. Exit 0 when done, 2 on bad input, 128+signal when interrupted.");
+      "interruption. Exit 0 when done, 2 on bad input or when DIR cannot be written (the path "
+      "and the reason on stderr; finished runs are kept), 128+N when stopped by signal N (130 "
+      "SIGINT, 143 SIGTERM): no new run starts, the runs in flight finish and are kept, no "
+      "partial file is left (a second signal kills at once, losing only the runs in flight; "
+      "their temporary files are deleted by the next run).");
   CLI::App& app = *command.app;
   app.add_option("scenario", args->scenario_file, "Scenario YAML file (see scenarios/README.md)")
       ->required();

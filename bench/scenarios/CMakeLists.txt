@@ -2,3 +2,8 @@
 add_executable(bench_scenarios runner_bench.cpp)
 target_link_libraries(bench_scenarios PRIVATE totalsim_scenarios benchmark::benchmark totalsim_warnings)
 target_compile_definitions(bench_scenarios PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Soak: the default closed loop looping for 3600 simulated seconds, per-minute RTF, memory and
+# errors (a plain program, not a Google Benchmark: it runs once).
+add_executable(soak soak.cpp)
+target_link_libraries(soak PRIVATE totalsim_scenarios totalsim_warnings)
+target_compile_definitions(soak PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

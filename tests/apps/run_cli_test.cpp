@@ -1,6 +1,11 @@
 // `totalsim run` end to end: the real binary on real and malformed scenario files.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -286,11 +291,90 @@ TEST_F(RunCliTest, SetOverridesAreAppliedAndChecked) {
   EXPECT_THAT(r.err, HasSubstr("expected key.path=value"));
 }
 
-TEST_F(RunCliTest, UnwritableOutputDirectoryExitsTwo) {
+TEST_F(RunCliTest, OutUnderARegularFileExitsTwoNamingThePathAndNotADirectory) {
   WriteFile(dir_ / "a_file", "x");
   const CliResult r = RunDefault(dir_ / "a_file" / "out");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("cannot create the output directory"));
+  EXPECT_THAT(r.err, HasSubstr("cannot create the output directory " +
+                               (dir_ / "a_file" / "out").string() + ": Not a directory"));
+  EXPECT_EQ(ReadFile(dir_ / "a_file"), "x");
+}
+
+TEST_F(RunCliTest, OutThatIsAFileOrADeviceExitsTwo) {
+  WriteFile(dir_ / "a_file", "x");
+  for (const fs::path& out : {dir_ / "a_file", fs::path("/dev/full")}) {
+    const CliResult r = RunDefault(out);
+    EXPECT_EQ(r.exit_code, 2) << out;
+    EXPECT_THAT(r.err, HasSubstr("cannot create the output directory " + out.string() +
+                                 ": it exists and is not a directory"));
+  }
+  EXPECT_EQ(ReadFile(dir_ / "a_file"), "x");
+}
+
+TEST_F(RunCliTest, ReadOnlyOutExitsTwoNamingTheFileAndPermission) {
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: a 0555 directory is writable";
+  const fs::path out = dir_ / "ro";
+  fs::create_directories(out);
+  fs::permissions(out, fs::perms::owner_read | fs::perms::owner_exec);
+  const CliResult r = RunDefault(out);
+  fs::permissions(out, fs::perms::owner_all);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot write " + (out / "trajectory.csv").string()));
+  EXPECT_THAT(r.err, HasSubstr("Permission denied"));
+}
+
+/// Runs `totalsim ARGS...` as RunCli does, but with the file size limit RLIMIT_FSIZE = limit
+/// bytes (SIGXFSZ ignored, so writes past it fail with EFBIG as on a full disk), stdout to
+/// stdout_path (e.g. /dev/full) and stderr to a file.
+CliResult RunLimited(const std::vector<std::string>& args, rlim_t limit,
+                     const std::string& stdout_path, const fs::path& err_path) {
+  std::vector<std::string> argv_text{TOTALSIM_CLI_PATH};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (std::string& a : argv_text) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int out = ::open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0 || err < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0) ::_exit(127);
+    const struct rlimit rl = {limit, limit};
+    ::signal(SIGXFSZ, SIG_IGN);
+    if (::setrlimit(RLIMIT_FSIZE, &rl) != 0) ::_exit(127);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  CliResult result;
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status));
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.err = ReadFile(err_path);
+  return result;
+}
+
+TEST_F(RunCliTest, DiskFullExitsTwoNamingTheFileAndLeavesNoPartialFile) {
+  const fs::path out = dir_ / "out";
+  // 16 KiB: far less than the 1.2 MB trajectory of the 60 s run; fails mid-run.
+  const CliResult r = RunLimited(
+      {"run", std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--out",
+       out.string(), "--no-render"},
+      16384, (dir_ / "stdout").string(), dir_ / "stderr");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot write " + (out / "trajectory.csv").string() +
+                               ": File too large (nothing was replaced)"));
+  EXPECT_TRUE(fs::is_empty(out)) << "no partial or temporary file";
+}
+
+TEST_F(RunCliTest, StdoutOnAFullDeviceExitsTwo) {
+  const fs::path out = dir_ / "out";
+  const CliResult r = RunLimited(
+      {"run", std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--out",
+       out.string(), "--no-render", "--set", "duration_s=1", "--set", "expect={}"},
+      RLIM_INFINITY, "/dev/full", dir_ / "stderr");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot write the standard output: No space left on device"));
+  EXPECT_TRUE(fs::exists(out / "summary.json")) << "the run's files are complete all the same";
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -159,6 +160,73 @@ TEST_F(SweepCliTest, SigtermMidwayThenRerunEqualsACleanSweep) {
   ASSERT_EQ(Run("sweep", SweepArgs(dir_ / "clean", true)).exit_code, 0);
   EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(dir_ / "clean" / "results.csv"));
   EXPECT_EQ(ReadFile(out / "summary.csv"), ReadFile(dir_ / "clean" / "summary.csv"));
+}
+
+TEST_F(SweepCliTest, OutUnderAFileOrThatIsAFileExitsTwoBeforeAnyRun) {
+  WriteFile(dir_ / "a_file", "x");
+  CliResult r = Run("sweep", SweepArgs(dir_ / "a_file" / "s"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--out " + (dir_ / "a_file" / "s").string() + ": cannot create"));
+  EXPECT_THAT(r.err, HasSubstr("Not a directory"));
+  r = Run("sweep", SweepArgs(dir_ / "a_file"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--out " + (dir_ / "a_file").string() +
+                               ": exists and is not a directory"));
+  EXPECT_EQ(ReadFile(dir_ / "a_file"), "x");
+}
+
+TEST_F(SweepCliTest, ReadOnlyOutExitsTwoBeforeAnyRun) {
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: a 0555 directory is writable";
+  const fs::path out = dir_ / "ro";
+  fs::create_directories(out / "runs");
+  fs::permissions(out / "runs", fs::perms::owner_read | fs::perms::owner_exec);
+  const CliResult r = Run("sweep", SweepArgs(out));
+  fs::permissions(out / "runs", fs::perms::owner_all);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--out " + out.string() + ": not writable"));
+  EXPECT_THAT(r.err, HasSubstr("Permission denied"));
+  EXPECT_EQ(FinishedRunCount(out), 0);
+}
+
+TEST_F(SweepCliTest, DiskFullAtTheTablesKeepsEveryRunAndTheRerunWritesThem) {
+  const fs::path out = dir_ / "full";
+  // Files up to 4 KiB can be written (sweep.json and each run's JSON are ~0.5 and ~2.2 KB);
+  // results.csv (~5 KB) cannot.
+  constexpr rlim_t kLimit = 4096;
+  std::vector<std::string> argv_text{TOTALSIM_CLI_PATH, "sweep"};
+  for (const std::string& a : SweepArgs(out)) argv_text.push_back(a);
+  const fs::path err = dir_ / "full.err";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (!std::freopen(err.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout))
+      ::_exit(127);
+    const struct rlimit rl = {kLimit, kLimit};
+    ::signal(SIGXFSZ, SIG_IGN);  // writes past the limit fail with EFBIG, as on a full disk
+    if (::setrlimit(RLIMIT_FSIZE, &rl) != 0) ::_exit(127);
+    std::vector<char*> argv;
+    for (std::string& a : argv_text) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  const std::string message = ReadFile(err);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << message;
+  EXPECT_THAT(message, HasSubstr("cannot write " + (out / "results.csv").string() +
+                                 ": File too large"));
+  EXPECT_THAT(message, HasSubstr("8 of 8 runs are finished and kept in " +
+                                 (out / "runs").string()));
+  EXPECT_EQ(FinishedRunCount(out), 8);
+  EXPECT_FALSE(fs::exists(out / "results.csv"));
+
+  const CliResult resumed = Run("sweep", SweepArgs(out));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr("(8 already done, 0 run now)"));
+  ASSERT_EQ(Run("sweep", SweepArgs(dir_ / "clean")).exit_code, 0);
+  EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(dir_ / "clean" / "results.csv"));
 }
 
 TEST_F(SweepCliTest, FourShardsThroughGnuParallelMergeToTheUnshardedSweep) {

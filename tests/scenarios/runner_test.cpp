@@ -2,13 +2,17 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/scenario_loader.hpp"
 #include "scenarios/seeds.hpp"
@@ -198,6 +202,82 @@ TEST_F(RunnerTest, UnwritableDirectoryThrowsBeforeRunning) {
   RunOptions options;
   options.out_dir = dir_ / "file" / "out";
   EXPECT_THROW(RunScenario(ShortDefault(), options), OutputError);
+}
+
+/// Sets a stop flag at a given step, as a signal handler would.
+class StopAt : public RunObserver {
+ public:
+  StopAt(std::atomic<bool>& flag, std::int64_t step) : flag_(flag), step_(step) {}
+  void OnStep(RunState& state) override {
+    if (state.step == step_) flag_ = true;
+  }
+
+ private:
+  std::atomic<bool>& flag_;
+  std::int64_t step_;
+};
+
+TEST_F(RunnerTest, StopFlagEndsTheRunAtTheNextStepAndKeepsTheEarlierFiles) {
+  RunOptions options;
+  options.out_dir = dir_;
+  options.extra_files = {{"scenario.yaml", "name: x\n"}};
+  RunScenario(ShortDefault(0.5), options);
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::directory_iterator(dir_)) before[e.path().filename()] = ReadAll(e.path());
+  ASSERT_EQ(before.size(), 6u);
+  EXPECT_EQ(before["scenario.yaml"], "name: x\n");
+
+  std::atomic<bool> stop{false};
+  StopAt stopper(stop, 250);
+  options.stop = &stop;
+  options.observers = {&stopper};
+  options.extra_files = {{"scenario.yaml", "name: y\n"}};
+  try {
+    RunScenario(ShortDefault(2.0), options);
+    FAIL() << "not interrupted";
+  } catch (const RunInterrupted& e) {
+    EXPECT_DOUBLE_EQ(e.t_s(), 0.25) << "stopped at the poll after the step that set the flag";
+    EXPECT_STREQ(e.what(), "interrupted at t = 0.250 s of 2.000 s");
+  }
+  std::map<std::string, std::string> after;
+  for (const auto& e : fs::directory_iterator(dir_)) after[e.path().filename()] = ReadAll(e.path());
+  EXPECT_TRUE(after == before) << "no temporary left, no file replaced";
+
+  stop = true;  // set before the run: nothing is created at all
+  options.out_dir = dir_ / "never";
+  EXPECT_THROW(RunScenario(ShortDefault(), options), RunInterrupted);
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+}
+
+TEST(RunOutputTest, TemporaryNamesAndStaleRemoval) {
+  EXPECT_EQ(TemporaryFileOwner(".trajectory.csv.tmp-1234"), 1234);
+  EXPECT_EQ(TemporaryFileOwner("snapshot_001.000s.png.tmp-77"), 77);
+  EXPECT_EQ(TemporaryFileOwner("trajectory.csv"), -1);
+  EXPECT_EQ(TemporaryFileOwner(".x.tmp-"), -1);
+  EXPECT_EQ(TemporaryFileOwner(".x.tmp-12a"), -1);
+  EXPECT_EQ(TemporaryFileOwner(".x.tmp-0"), -1);
+  EXPECT_EQ(TemporaryFileOwner(".x.tmp-99999999999999999999"), -1);
+
+  const totalsim::testing::TempDir tmp("totalsim_stale");
+  // A process that has exited: a child reaped here.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);
+  const std::string dead = std::to_string(child);
+  const std::string alive = std::to_string(::getppid());
+  for (const std::string& name : {".a.csv.tmp-" + dead, "b.png.tmp-" + dead, ".c.tmp-" + alive,
+                                 std::string("keep.csv"), ".d.tmp-" + std::to_string(::getpid())}) {
+    std::ofstream(tmp.path() / name) << "x";
+  }
+  fs::create_directories(tmp.path() / (".dir.tmp-" + dead));  // not a regular file: kept
+  EXPECT_EQ(RemoveStaleTemporaries(tmp.path()), 2);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(tmp.path())) names.insert(e.path().filename());
+  EXPECT_EQ(names, (std::set<std::string>{".c.tmp-" + alive, "keep.csv",
+                                          ".d.tmp-" + std::to_string(::getpid()),
+                                          ".dir.tmp-" + dead}));
+  EXPECT_EQ(RemoveStaleTemporaries(tmp.path() / "missing"), 0);
 }
 
 TEST(RunOutputTest, NumbersRoundTrip) {

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -167,6 +168,26 @@ TEST_F(SweepTest, StopFlagKeepsFinishedRuns) {
   EXPECT_EQ(resumed.skipped, 3);
   EXPECT_EQ(resumed.ran, 5);
   EXPECT_TRUE(fs::exists(dir_ / "results.csv"));
+}
+
+TEST_F(SweepTest, StopAfterTheLastRunSkipsTheTablesAndTheResumeWritesThem) {
+  std::atomic<bool> stop{false};
+  SweepOptions o = SmallSweep(dir_);
+  o.stop = &stop;
+  o.on_run_done = [&](const SweepProgress& p) {
+    if (p.done == p.todo) stop = true;
+  };
+  const SweepResult r = RunSweep(o);
+  EXPECT_TRUE(r.interrupted) << "stopped before the tables";
+  EXPECT_EQ(r.ran, 8);
+  EXPECT_FALSE(r.tables_written);
+  EXPECT_FALSE(fs::exists(dir_ / "results.csv"));
+  o.stop = nullptr;
+  o.on_run_done = nullptr;
+  const SweepResult resumed = RunSweep(o);
+  EXPECT_EQ(resumed.skipped, 8);
+  EXPECT_EQ(resumed.ran, 0);
+  EXPECT_TRUE(resumed.tables_written);
 }
 
 TEST_F(SweepTest, ADifferentDefinitionInTheSameDirectoryNeedsForce) {
