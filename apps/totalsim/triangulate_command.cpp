@@ -1,29 +1,28 @@
 // `totalsim triangulate`: ToTal on bearing triplets given on the command line or streamed as CSV
-// rows from standard input. The contract (columns, statuses, exit codes) is in kFooter below.
-#include <algorithm>
+// rows from standard input. The contract (columns, statuses, exit codes) is in kFooter below;
+// the per-row work (parsing, triangulation, output rows) is in triangulate_rows.*, shared
+// with the tests and the fuzz target. This file keeps the options and the I/O loop.
+#include <poll.h>
+#include <unistd.h>
+
 #include <array>
-#include <charconv>
-#include <cmath>
+#include <cerrno>
 #include <cstdio>
-#include <iostream>
+#include <cstring>
 #include <memory>
 #include <optional>
-#include <span>
 #include <string>
 #include <string_view>
-#include <system_error>
+#include <vector>
 
 #include "apps/totalsim/command.hpp"
-#include "localization/geometry.hpp"
+#include "apps/totalsim/triangulate_rows.hpp"
 #include "localization/total.hpp"
 
 namespace totalsim::app {
 namespace {
 
-using localization::BeaconTriplet;
 using localization::BearingTriplet;
-using localization::TotalOptions;
-using localization::TotalSolver;
 using localization::TriangulationResult;
 using localization::TriangulationStatus;
 
@@ -54,6 +53,29 @@ OUTPUT (CSV on standard output)
                               line number. Processing goes on with the next row.
   Numbers are printed with the fewest digits that read back to the same double.
 
+HOSTILE INPUT (bounded behaviour)
+  Memory stays bounded whatever the input: lines are read in 64 KiB blocks, and at most
+  65536 bytes of a line are kept (the '\n' excluded, a '\r' before it included). A longer
+  line is an invalid_input row whose message names the line, its length and the limit; the
+  rest of it is skipped without being stored, and processing goes on with the next line (a
+  '#' comment line of any length is still skipped). Any byte may appear: '\n' alone ends a
+  line; a '\r' inside a field, NUL or 0xFF bytes make that row invalid_input (a line of
+  blanks and '\r' only is blank). Messages quote at most 64 bytes of an offending field,
+  with bytes outside printable ASCII (and '\') written as \xNN. A last line without '\n'
+  (end of file, or a writer that died in the middle of a row) is read as a row.
+  Numbers: decimal only ("0x1p3" is not a number); a number beyond the double range
+  ("1e99999", "1e-99999") is "out of range"; subnormals and -0 are accepted. Multiples of a
+  full turn are removed without rounding, so a bearing of 1e12 rad is usable, with
+  the ulp it carries (about 1e-4 rad); once |a1|+|a2|+|a3| exceeds about 2.2e15 rad (after
+  any degrees conversion) an ulp of a bearing exceeds half a radian, no direction is left
+  and the row is degenerate.
+  Beacons whose differences overflow a double (e.g. 1e308 and -1e308) are invalid_input.
+  A row is ok only with finite x, y, theta and inv_abs_d; otherwise it is degenerate.
+  Output errors (a full disk, "> /dev/full", a closed standard output) stop the run at once
+  with "cannot write to standard output: REASON" and exit status 2; when the reader of a
+  pipe goes away, the default SIGPIPE ends the program (status 141 in a shell), as for any
+  filter. An error reading standard input gives exit status 2 too.
+
 EXIT STATUS
   0  every row was ok or degenerate
   1  at least one row was invalid_input
@@ -67,123 +89,46 @@ EXAMPLES
   printf '1.5708,3.6652,5.7596\n' | totalsim triangulate --beacons 0,1,-0.866,-0.5,0.866,-0.5
   totalsim triangulate --clockwise < rows_with_beacons.csv > poses.csv)";
 
-/// Spaces, tabs and carriage returns around a field or a line.
-std::string_view Trim(std::string_view text) {
-  constexpr std::string_view kBlank = " \t\r";
-  const std::size_t first = text.find_first_not_of(kBlank);
-  if (first == std::string_view::npos) return {};
-  const std::size_t last = text.find_last_not_of(kBlank);
-  return text.substr(first, last - first + 1);
-}
-
-/// Splits a comma-separated list into exactly out.size() finite numbers. On failure returns a
-/// message such as "expected 3 numbers, got 2" or "field 2 \"1.0abc\" is not a number".
-std::optional<std::string> ParseNumbers(std::string_view text, std::span<double> out) {
-  std::size_t fields = 1;
-  for (const char c : text) fields += c == ',' ? 1 : 0;
-  if (fields != out.size()) {
-    return "expected " + std::to_string(out.size()) + " numbers, got " + std::to_string(fields);
-  }
-  for (std::size_t n = 0; n < out.size(); ++n) {
-    const std::size_t comma = text.find(',');
-    const std::string_view raw = text.substr(0, comma);
-    text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
-
-    std::string_view field = Trim(raw);
-    auto fail = [&](std::string_view what) {  // built only on failure: this loop is hot
-      std::string message = "field " + std::to_string(n + 1);
-      if (!field.empty()) message += " \"" + std::string(Trim(raw)) + "\"";
-      return message.append(" ").append(what);
-    };
-    if (field.empty()) return fail("is empty");
-    // from_chars takes no '+'; allow one before a digit or a point, as strtod does.
-    if (field.size() > 1 && field.front() == '+' && field[1] != '-' && field[1] != '+') {
-      field.remove_prefix(1);
-    }
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
-    if (ec == std::errc::result_out_of_range) return fail("is out of range");
-    if (ec != std::errc{} || end != field.data() + field.size()) return fail("is not a number");
-    if (!std::isfinite(value)) return fail("is not finite");
-    out[n] = value;
-  }
-  return std::nullopt;
-}
-
-/// Which two beacons coincide, e.g. "B1 and B3", or empty if none do.
-std::string CoincidentPair(const BeaconTriplet& p_WBi) {
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3;
-    if (p_WBi[i] == p_WBi[j]) {
-      return "B" + std::to_string(std::min(i, j) + 1) + " and B" +
-             std::to_string(std::max(i, j) + 1);
-    }
-  }
-  return {};
-}
-
-BeaconTriplet BeaconsFrom(std::span<const double, 6> xy) {
-  return {Eigen::Vector2d(xy[0], xy[1]), Eigen::Vector2d(xy[2], xy[3]),
-          Eigen::Vector2d(xy[4], xy[5])};
-}
-
 /// Buffered CSV output on stdout: rows are appended to a block that goes out in one fwrite.
 class CsvWriter {
  public:
   CsvWriter() { buffer_.reserve(kBlockBytes + 256); }
 
-  void Header() { Append("x,y,theta,inv_abs_d,status\n"); }
+  void Header() { buffer_.append("x,y,theta,inv_abs_d,status\n"); }
 
-  void Row(const TriangulationResult& result) {
-    switch (result.status) {
-      case TriangulationStatus::kOk:
-        Number(result.p_WB.x());
-        Append(",");
-        Number(result.p_WB.y());
-        Append(",");
-        Number(WrapToPi(result.theta_WB));
-        Append(",");
-        Number(result.inv_abs_d);
-        Append(",ok\n");
-        break;
-      case TriangulationStatus::kDegenerate:
-        Append(",,,inf,degenerate\n");
-        break;
-      case TriangulationStatus::kInvalidInput:
-        Append(",,,,invalid_input\n");
-        break;
-    }
-    if (buffer_.size() >= kBlockBytes) Flush();
+  /// Appends a row; false once stdout has failed (then nothing more is written).
+  bool Row(const TriangulationResult& result) {
+    AppendCsvRow(buffer_, result);
+    return buffer_.size() < kBlockBytes || Flush();
   }
 
-  /// Writes what is buffered; false if stdout failed (full disk, closed pipe).
+  /// Writes what is buffered; false if stdout failed (full disk, closed descriptor).
   bool Flush() {
-    if (!buffer_.empty()) {
+    if (ok_ && !buffer_.empty()) {
+      errno = 0;
       const std::size_t written = std::fwrite(buffer_.data(), 1, buffer_.size(), stdout);
-      ok_ = ok_ && written == buffer_.size();
-      buffer_.clear();
+      if (written != buffer_.size()) Fail();
     }
-    ok_ = ok_ && std::fflush(stdout) == 0;
+    buffer_.clear();
+    errno = 0;
+    if (ok_ && std::fflush(stdout) != 0) Fail();
     return ok_;
   }
+
+  /// Why the output failed, e.g. "No space left on device".
+  const std::string& error() const { return error_; }
 
  private:
   static constexpr std::size_t kBlockBytes = std::size_t{1} << 16;
 
-  void Append(std::string_view text) { buffer_.append(text); }
-
-  void Number(double value) {
-    if (std::isinf(value)) {
-      Append(value > 0 ? "inf" : "-inf");
-      return;
-    }
-    std::array<char, 32> digits;  // shortest round-trip form of a double fits in 24 chars
-    const auto [end, ec] = std::to_chars(digits.data(), digits.data() + digits.size(), value);
-    buffer_.append(digits.data(), ec == std::errc{} ? end : digits.data());
+  void Fail() {
+    ok_ = false;
+    error_ = errno != 0 ? std::strerror(errno) : "short write";
   }
 
   std::string buffer_;
   bool ok_ = true;
+  std::string error_;
 };
 
 struct Settings {
@@ -199,27 +144,82 @@ void Warn(const std::string& message) {
   std::fprintf(stderr, "%s: %s\n", kPrefix, message.c_str());
 }
 
-BearingTriplet ToRadians(const BearingTriplet& angles, bool degrees) {
-  if (!degrees) return angles;
-  return {DegToRad(angles[0]), DegToRad(angles[1]), DegToRad(angles[2])};
+int WriteFailed(const CsvWriter& out) {
+  Warn("cannot write to standard output: " + out.error());
+  return kExitUsage;
+}
+
+/// Reads up to size bytes of standard input: the count, 0 at end of input, -1 on error (errno
+/// set). Waits on a non-blocking descriptor instead of failing.
+long ReadStdin(char* data, std::size_t size) {
+  for (;;) {
+    const ssize_t n = ::read(STDIN_FILENO, data, size);
+    if (n >= 0) return static_cast<long>(n);
+    if (errno == EINTR) continue;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) {
+      pollfd wait{STDIN_FILENO, POLLIN, 0};
+      if (::poll(&wait, 1, -1) >= 0 || errno == EINTR) continue;
+    }
+    return -1;
+  }
+}
+
+/// The streaming mode: every line of standard input through RowTriangulator, in order.
+int StreamRows(const RowTriangulator& rows, CsvWriter& out) {
+  constexpr std::size_t kReadBytes = std::size_t{1} << 16;
+  std::vector<char> block(kReadBytes);
+  LineSplitter splitter(kMaxLineBytes);
+  long line_number = 0;
+  bool any_invalid = false;
+  bool write_failed = false;
+  auto on_line = [&](const InputLine& line) {
+    ++line_number;
+    if (write_failed) return;
+    const RowOutcome outcome = rows.Process(line, line_number);
+    if (outcome.skipped) return;
+    if (outcome.error) Warn(*outcome.error);
+    any_invalid = any_invalid || outcome.result.status == TriangulationStatus::kInvalidInput;
+    write_failed = !out.Row(outcome.result);
+  };
+
+  out.Header();
+  std::optional<std::string> read_error;
+  for (;;) {
+    const long n = ReadStdin(block.data(), block.size());
+    if (n < 0) {
+      read_error = std::strerror(errno);
+      break;
+    }
+    if (n == 0) break;
+    splitter.Feed(std::string_view(block.data(), static_cast<std::size_t>(n)), on_line);
+    if (write_failed) return WriteFailed(out);  // stop now: the input may never end
+  }
+  splitter.Finish(on_line);  // a last row without '\n' is a row
+  if (write_failed || !out.Flush()) return WriteFailed(out);
+  if (read_error) {
+    Warn("error reading standard input: " + *read_error);
+    return kExitUsage;
+  }
+  return any_invalid ? kExitCheckFailed : kExitOk;
 }
 
 int Run(const Settings& settings) {
-  TotalOptions options;
-  if (settings.clockwise) options.rotation = localization::SensorRotation::kClockwise;
-
-  std::unique_ptr<TotalSolver> shared_solver;  // one solver for --beacons, built once
+  RowSettings row_settings;
+  row_settings.degrees = settings.degrees;
+  row_settings.clockwise = settings.clockwise;
   if (*settings.beacons_option) {
     std::array<double, 6> xy{};
     if (auto error = ParseNumbers(settings.beacons_text, xy)) {
       Warn("--beacons \"" + settings.beacons_text + "\": " + *error);
       return kExitUsage;
     }
-    shared_solver = std::make_unique<TotalSolver>(BeaconsFrom(xy), options);
-    if (!shared_solver->beacons_valid()) {
-      Warn("--beacons \"" + settings.beacons_text + "\": " +
-           CoincidentPair(shared_solver->beacons()) + " coincide; every row will be invalid_input");
-    }
+    row_settings.beacons = xy;
+  }
+  const RowTriangulator rows(row_settings);
+  const localization::TotalSolver* shared_solver = rows.shared_solver();
+  if (shared_solver && !shared_solver->beacons_valid()) {
+    Warn("--beacons \"" + settings.beacons_text + "\": " +
+         WhyBeaconsInvalid(shared_solver->beacons()) + "; every row will be invalid_input");
   }
 
   CsvWriter out;
@@ -229,61 +229,13 @@ int Run(const Settings& settings) {
       Warn("--angles \"" + settings.angles_text + "\": " + *error);
       return kExitUsage;
     }
-    const TriangulationResult result = shared_solver->Solve(ToRadians(angles, settings.degrees));
+    const TriangulationResult result = shared_solver->Solve(rows.ToRadians(angles));
     out.Header();
     out.Row(result);
-    if (!out.Flush()) {
-      Warn("cannot write to standard output");
-      return kExitUsage;
-    }
+    if (!out.Flush()) return WriteFailed(out);
     return result.status == TriangulationStatus::kInvalidInput ? kExitCheckFailed : kExitOk;
   }
-
-  // Untie cin from cout and from C stdio: getline then reads in blocks, not char by char.
-  std::ios_base::sync_with_stdio(false);
-  std::cin.tie(nullptr);
-
-  out.Header();
-  bool any_invalid = false;
-  std::string line;
-  std::array<double, 9> numbers{};
-  const std::size_t columns = shared_solver ? 3 : 9;
-  const std::span<double> row(numbers.data(), columns);
-  for (long line_number = 1; std::getline(std::cin, line); ++line_number) {
-    std::string_view text = line;
-    if (line_number == 1 && text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // BOM
-    text = Trim(text);
-    if (text.empty() || text.front() == '#') continue;
-
-    TriangulationResult result;  // kInvalidInput unless solved
-    auto where = [line_number] { return "line " + std::to_string(line_number) + ": "; };
-    if (auto error = ParseNumbers(text, row)) {
-      Warn(where() + *error);
-    } else if (shared_solver) {
-      result =
-          shared_solver->Solve(ToRadians({numbers[0], numbers[1], numbers[2]}, settings.degrees));
-    } else {
-      const BeaconTriplet beacons = BeaconsFrom(std::span<const double, 6>(numbers.data(), 6));
-      result = localization::Triangulate(
-          beacons, ToRadians({numbers[6], numbers[7], numbers[8]}, settings.degrees), options);
-      if (result.status == TriangulationStatus::kInvalidInput) {
-        const std::string pair = CoincidentPair(beacons);
-        Warn(where() + (pair.empty() ? std::string("invalid input") : pair + " coincide"));
-      }
-    }
-    any_invalid = any_invalid || result.status == TriangulationStatus::kInvalidInput;
-    out.Row(result);
-  }
-  const bool read_failed = std::cin.bad();
-  if (!out.Flush()) {
-    Warn("cannot write to standard output");
-    return kExitUsage;
-  }
-  if (read_failed) {
-    Warn("error reading standard input");
-    return kExitUsage;
-  }
-  return any_invalid ? kExitCheckFailed : kExitOk;
+  return StreamRows(rows, out);
 }
 
 }  // namespace

@@ -1,8 +1,15 @@
 // Tests of `totalsim triangulate` (apps/totalsim/triangulate_command.cpp): the real binary runs
 // on files in a temporary folder; its CSV is checked against the poses the bearings were made
 // from, its statuses, messages and exit codes against the contract in its --help.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <array>
@@ -12,6 +19,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_support.hpp"
@@ -393,13 +401,270 @@ TEST_F(TriangulateCliTest, UsageErrorsExitWith2AndWriteNoRows) {
   }
 }
 
+/// How a run with an unusual standard output ended.
+struct RawRun {
+  bool exited = false;
+  int exit_code = -1;
+  int signal = 0;
+  std::string err;
+};
+
+/// Runs `totalsim triangulate ARGS...` with stdin from stdin_path, stdout opened on stdout_path
+/// (or closed when it is empty, or the write end of pipe_fds' pipe) and SIGPIPE at its default,
+/// whatever the test process does with it.
+RawRun RunRaw(const std::vector<std::string>& args, const fs::path& stdin_path,
+              const std::string& stdout_path, const fs::path& err_path, int stdout_fd = -1) {
+  std::vector<std::string> text{TOTALSIM_CLI_PATH, "triangulate"};
+  text.insert(text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& arg : text) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, stdin_path.c_str(), O_RDONLY, 0);
+  if (stdout_fd >= 0) {
+    posix_spawn_file_actions_adddup2(&actions, stdout_fd, 1);
+  } else if (stdout_path.empty()) {
+    posix_spawn_file_actions_addclose(&actions, 1);
+  } else {
+    posix_spawn_file_actions_addopen(&actions, 1, stdout_path.c_str(), O_WRONLY, 0);
+  }
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  RawRun run;
+  EXPECT_EQ(spawned, 0);
+  if (spawned != 0) return run;
+  if (stdout_fd >= 0) ::close(stdout_fd);  // the child holds its own copy
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  run.exited = WIFEXITED(status);
+  run.exit_code = run.exited ? WEXITSTATUS(status) : -1;
+  run.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  run.err = ReadFile(err_path);
+  return run;
+}
+
+/// Rows of good bearings (regular layout, random poses), one per line.
+std::string GoodRows(std::uint64_t seed, int count) {
+  std::string rows;
+  for (const Pose& pose : RandomPoses(seed, count)) {
+    const auto phi = Bearings(kRegular, pose);
+    rows += Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]) + "\n";
+  }
+  return rows;
+}
+
+TEST_F(TriangulateCliTest, MegabyteLinesAreSkippedAndTheRestIsRead) {
+  const std::vector<Pose> poses = RandomPoses(88, 3);
+  std::vector<std::string> good;
+  for (const Pose& pose : poses) {
+    const auto phi = Bearings(kRegular, pose);
+    good.push_back(Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]));
+  }
+  const std::size_t mb = std::size_t{1} << 20;
+  const std::string input = good[0] + "\n" +                               // line 1
+                            "0." + std::string(mb, '1') + ",0.2,0.3\n" +  // line 2: one field
+                            std::string(mb, ',') + "\n" +                 // line 3: commas
+                            "# " + std::string(mb, '#') + "\n" +          // line 4: a comment
+                            good[1] + "\n" +                               // line 5
+                            std::string(mb, '9');                          // line 6: no newline
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  const std::vector<OutRow> rows = ParseCsv(run.out);
+  ASSERT_EQ(rows.size(), 5u);
+  ExpectRowIs(rows[0], poses[0], "line 1");
+  ExpectInvalidRow(rows[1], "line 2");
+  ExpectInvalidRow(rows[2], "line 3");
+  ExpectRowIs(rows[3], poses[1], "line 5");
+  ExpectInvalidRow(rows[4], "line 6");
+  EXPECT_THAT(run.err, HasSubstr("line 2: line of " + std::to_string(mb + 10) +
+                                 " bytes is longer than the limit of 65536 bytes; skipped"));
+  EXPECT_THAT(run.err, HasSubstr("line 3: line of 1048576 bytes is longer than the limit"));
+  EXPECT_THAT(run.err, HasSubstr("line 6: line of 1048576 bytes is longer than the limit"));
+  EXPECT_THAT(run.err, ::testing::Not(HasSubstr("line 4:")));
+  EXPECT_LT(run.err.size(), 1000u) << "messages do not echo the long lines";
+}
+
+TEST_F(TriangulateCliTest, MemoryStaysBoundedForAHugeLine) {
+  // One 128 MiB line: a reader that stored it would need at least that much; the command keeps
+  // 64 KiB of it. The bound of 64 MiB leaves room for a sanitizer build's own overhead.
+  const fs::path in = dir_ / "huge.csv";
+  {
+    std::ofstream file(in, std::ios::binary);
+    const std::string block(std::size_t{1} << 20, '5');
+    for (int n = 0; n < 128; ++n) file << block;
+    file << "\n0.1,0.2,0.3\n";
+  }
+  const CliResult run = RunCli({"triangulate", "--beacons", kRegularArg}, in);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("line 1: line of 134217728 bytes is longer than the limit"));
+  EXPECT_EQ(ParseCsv(run.out).size(), 2u);
+  rusage usage{};
+  ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 64 * 1024) << "max RSS of a child, KiB";
+}
+
+TEST_F(TriangulateCliTest, BinaryInputIsInvalidRowsWithPrintableMessages) {
+  const std::vector<Pose> poses = RandomPoses(99, 2);
+  std::vector<std::string> good;
+  for (const Pose& pose : poses) {
+    const auto phi = Bearings(kRegular, pose);
+    good.push_back(Format(phi[0]) + "," + Format(phi[1]) + "," + Format(phi[2]));
+  }
+  const std::string input = std::string("0.1\0,0.2,0.3\n", 13) +  // line 1: NUL
+                            "\xFF\xFF\xFF\n" +                     // line 2: 0xFF
+                            good[0] + "\r\n" +                      // line 3: CRLF
+                            "\r\n" +                                // line 4: blank
+                            "0.1,0.2\r0.3,0.4\n" +                   // line 5: lone CR
+                            std::string(1, '\0') + "\n" +            // line 6: a NUL alone
+                            good[1] + "\n";                          // line 7
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
+  EXPECT_EQ(run.exit_code, 1);
+  const std::vector<OutRow> rows = ParseCsv(run.out);
+  ASSERT_EQ(rows.size(), 6u);
+  for (const int n : {0, 1, 3, 4}) ExpectInvalidRow(rows[n], "row " + std::to_string(n));
+  ExpectRowIs(rows[2], poses[0], "line 3");
+  ExpectRowIs(rows[5], poses[1], "line 7");
+  EXPECT_THAT(run.err, HasSubstr("line 1: field 1 \"0.1\\x00\" is not a number"));
+  EXPECT_THAT(run.err, HasSubstr("line 2: expected 3 numbers, got 1"));
+  EXPECT_THAT(run.err, HasSubstr("line 5: field 2 \"0.2\\x0D0.3\" is not a number"));
+  EXPECT_THAT(run.err, HasSubstr("line 6: expected 3 numbers, got 1"));
+  for (const char c : run.err) {
+    const auto byte = static_cast<unsigned char>(c);
+    EXPECT_TRUE(c == '\n' || (byte >= 0x20 && byte < 0x7F)) << "byte " << int{byte};
+  }
+  // 0xFF and NUL in a field are quoted as \xNN.
+  const CliResult ff = Run({"--beacons", kRegularArg}, "\xFF,\xFE,1\n");
+  EXPECT_THAT(ff.err, HasSubstr("line 1: field 1 \"\\xFF\" is not a number"));
+}
+
+TEST_F(TriangulateCliTest, AbsurdNumbersNeverGiveOkWithNonFiniteFields) {
+  const std::string input =
+      "1e308,1e308,-1e308\n"           // 1: degenerate (|a| sum overflows)
+      "1e-308,4.9e-324,-0\n"           // 2: degenerate (one direction)
+      "1e300,2e300,3e300\n"            // 3: degenerate (no direction left)
+      "1e99999,1,2\n"                  // 4: out of range
+      "0x1p3,1,2\n"                    // 5: hexadecimal is not a number
+      "-0,2.0943951023931957,-2.0943951023931957\n";  // 6: ok
+  const CliResult run = Run({"--beacons", kRegularArg}, input);
+  EXPECT_EQ(run.exit_code, 1);
+  const std::vector<OutRow> rows = ParseCsv(run.out);
+  ASSERT_EQ(rows.size(), 6u);
+  for (const int n : {0, 1, 2}) EXPECT_EQ(rows[n].status, "degenerate") << n;
+  ExpectInvalidRow(rows[3], "1e99999");
+  ExpectInvalidRow(rows[4], "0x1p3");
+  EXPECT_EQ(rows[5].status, "ok");
+  EXPECT_THAT(run.err, HasSubstr("line 4: field 1 \"1e99999\" is out of range"));
+  EXPECT_THAT(run.err, HasSubstr("line 5: field 1 \"0x1p3\" is not a number"));
+
+  // Per-row beacons at the edges of the double range.
+  const CliResult beacons = Run({}, "1e308,1e308,-1e308,-1e308,0,1,0.1,0.2,0.3\n"
+                                    "1e300,0,0,1e300,-1e300,0,0.1,2,4\n"
+                                    "1e-300,0,0,1e-300,-1e-300,0,0.1,2,4\n");
+  EXPECT_THAT(beacons.err, HasSubstr("line 1: B1 and B2 are too far apart"));
+  for (const OutRow& row : ParseCsv(beacons.out)) {
+    if (row.status != "ok") continue;
+    EXPECT_TRUE(std::isfinite(row.x) && std::isfinite(row.y) && std::isfinite(row.theta) &&
+                std::isfinite(row.inv_abs_d));
+  }
+}
+
+TEST_F(TriangulateCliTest, WriterDyingMidRowLeavesALastRow) {
+  // A FIFO as standard input; the writer sends one row and half of the next ("0.1,0.2,0.3"
+  // without its newline), then closes its end as a dying process would.
+  const fs::path fifo = dir_ / "stdin.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::vector<Pose> poses = RandomPoses(111, 2);
+  const auto phi = Bearings(kRegular, poses[1]);
+  const std::string text = GoodRows(111, 1) + Format(phi[0]) + "," + Format(phi[1]) + "," +
+                           Format(phi[2]);
+  std::thread writer([&] {
+    const int fd = ::open(fifo.c_str(), O_WRONLY);  // waits for the reader
+    if (fd < 0) return;
+    const ssize_t written = ::write(fd, text.data(), text.size());
+    (void)written;
+    ::close(fd);
+  });
+  const CliResult run = RunCli({"triangulate", "--beacons", kRegularArg}, fifo);
+  writer.join();
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<OutRow> rows = ParseCsv(run.out);
+  ASSERT_EQ(rows.size(), 2u);
+  ExpectRowIs(rows[0], poses[0], "line 1");
+  ExpectRowIs(rows[1], poses[1], "the partial last line");
+}
+
+TEST_F(TriangulateCliTest, FullOrClosedStdoutIsAnErrorWithExit2) {
+  const fs::path in = dir_ / "rows.csv";
+  const fs::path err = dir_ / "stderr";
+  for (const int count : {1, 20000}) {  // the error at the end, and at the first full block
+    WriteFile(in, GoodRows(123, count));
+    const RawRun full = RunRaw({"--beacons", kRegularArg}, in, "/dev/full", err);
+    EXPECT_TRUE(full.exited);
+    EXPECT_EQ(full.exit_code, 2) << count;
+    EXPECT_THAT(full.err, HasSubstr("cannot write to standard output: No space left on device"));
+    const RawRun closed = RunRaw({"--beacons", kRegularArg}, in, "", err);
+    EXPECT_EQ(closed.exit_code, 2) << count;
+    EXPECT_THAT(closed.err, HasSubstr("cannot write to standard output: Bad file descriptor"));
+  }
+  const RawRun angles =
+      RunRaw({"--beacons", kRegularArg, "--angles", "1,2,3"}, in, "/dev/full", err);
+  EXPECT_EQ(angles.exit_code, 2);
+  EXPECT_THAT(angles.err, HasSubstr("cannot write to standard output"));
+}
+
+TEST_F(TriangulateCliTest, FullStdoutStopsAnEndlessInput) {
+  // The writer never stops on its own: only the program's exit (closing the FIFO) ends it. A
+  // program that went on reading after the output failed would hang here.
+  const fs::path fifo = dir_ / "endless.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ::signal(SIGPIPE, SIG_IGN);  // the writer's write fails with EPIPE instead
+  const std::string rows = GoodRows(321, 1000);
+  std::thread writer([&] {
+    const int fd = ::open(fifo.c_str(), O_WRONLY);
+    if (fd < 0) return;
+    while (::write(fd, rows.data(), rows.size()) > 0) {
+    }
+    ::close(fd);
+  });
+  const RawRun run = RunRaw({"--beacons", kRegularArg}, fifo, "/dev/full", dir_ / "stderr");
+  writer.join();
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("cannot write to standard output"));
+}
+
+TEST_F(TriangulateCliTest, ReaderGoneEndsTheProgram) {
+  // The reading end of the output pipe is closed before anything is written: the default
+  // SIGPIPE ends the program, as for any filter (`totalsim triangulate < big.csv | head`).
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  ::close(fds[0]);
+  const fs::path in = dir_ / "rows.csv";
+  WriteFile(in, GoodRows(5, 100));
+  const RawRun run = RunRaw({"--beacons", kRegularArg}, in, "", dir_ / "stderr", fds[1]);
+  EXPECT_TRUE(run.signal == SIGPIPE || (run.exited && run.exit_code == 2))
+      << "signal " << run.signal << " exit " << run.exit_code;
+}
+
 TEST_F(TriangulateCliTest, HelpDocumentsTheContract) {
   const CliResult run = Run({"--help"});
   EXPECT_EQ(run.exit_code, 0);
   for (const char* text :
        {"--beacons", "--angles", "--degrees", "--clockwise", "a1,a2,a3",
         "x1,y1,x2,y2,x3,y3,a1,a2,a3", "x,y,theta,inv_abs_d,status", "ok", "degenerate",
-        "invalid_input", "EXIT STATUS", "EXAMPLES", "line number"}) {
+        "invalid_input", "EXIT STATUS", "EXAMPLES", "line number", "HOSTILE INPUT", "65536",
+        "0x1p3", "1e99999", "2.2e15", "/dev/full", "SIGPIPE", "NUL"}) {
     EXPECT_THAT(run.out, HasSubstr(text));
   }
 }
