@@ -1,6 +1,7 @@
 #include "scenarios/scenario.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <string>
@@ -27,7 +28,12 @@ void RequirePositive(const std::string& field, const std::optional<double>& valu
 }
 
 std::string Point(const Eigen::Vector2d& p) {
-  return "(" + detail::FormatValue(p.x()) + ", " + detail::FormatValue(p.y()) + ")";
+  std::string text = "(";  // appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  text += detail::FormatValue(p.x());
+  text += ", ";
+  text += detail::FormatValue(p.y());
+  text += ")";
+  return text;
 }
 
 /// Throws unless p lies inside the inner rectangle of the arena (walls excluded).
@@ -44,6 +50,60 @@ void RequireInsideArena(const std::string& field, const Eigen::Vector2d& p,
                                    detail::FormatValue(half.y()) + ")");
 }
 
+/// Throws unless both coordinates of p are within kMaxCoordinate of the origin.
+void RequireNearOrigin(const std::string& field, const Eigen::Vector2d& p) {
+  if (std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate) return;
+  const std::string bound = detail::FormatValue(kMaxCoordinate);
+  throw ValidationError(field, field + ": " + Point(p) + " is out of range, x and y in [-" + bound +
+                                   ", " + bound + "]");
+}
+
+/// A heading given in degrees (field names the _deg key), stored in radians.
+void RequireHeadingDeg(const std::string& field, double theta_rad) {
+  RequireInRange(field, RadToDeg(theta_rad), -360.0, 360.0);
+}
+
+/// Throws when duration_s / every_s pictures would exceed max_count (every_s 0 = off).
+void RequirePictureCount(const std::string& field, double every_s, double duration_s,
+                         double max_count) {
+  if (every_s <= 0.0 || duration_s / every_s <= max_count) return;
+  throw ValidationError(field, field + ": " + detail::FormatValue(every_s) + " is out of range [" +
+                                   detail::FormatValue(duration_s / max_count) + ", 1e+06] (" +
+                                   detail::FormatValue(std::floor(duration_s / every_s)) +
+                                   " pictures in duration_s " + detail::FormatValue(duration_s) +
+                                   "; at most " + detail::FormatValue(max_count) +
+                                   "), or 0 for none");
+}
+
+/// Offset of the first byte of text that is not part of well-formed UTF-8 (shortest form, no
+/// surrogates), or of a control character; npos when there is none.
+std::size_t FirstBadCharacter(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) return i;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    const std::size_t extra = c >= 0xc2 && c <= 0xdf   ? 1
+                              : c >= 0xe0 && c <= 0xef ? 2
+                              : c >= 0xf0 && c <= 0xf4 ? 3
+                                                       : 0;
+    if (extra == 0 || i + extra >= text.size()) return i;
+    std::uint32_t code = c & (0x3fu >> extra);
+    for (std::size_t k = 1; k <= extra; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next & 0xc0) != 0x80) return i;
+      code = (code << 6) | (next & 0x3f);
+    }
+    const bool overlong = (extra == 2 && code < 0x800) || (extra == 3 && code < 0x10000);
+    if (overlong || (code >= 0xd800 && code <= 0xdfff) || code > 0x10ffff) return i;
+    i += extra + 1;
+  }
+  return std::string::npos;
+}
+
 /// The sensor:, localization: and kidnap: sections and their cross-field rules.
 void ValidateSensing(const Scenario& s) {
   if (s.sensor) {
@@ -51,6 +111,17 @@ void ValidateSensing(const Scenario& s) {
       s.sensor->Validate();
       s.sensor->ValidateAgainst(s.beacons);
     });
+    const double rays_per_s = s.sensor->rays_per_rev * s.sensor->rotation_hz;
+    if (rays_per_s > kMaxRaysPerSecond) {
+      throw ValidationError(
+          "sensor.rays_per_rev",
+          "sensor.rays_per_rev: " + std::to_string(s.sensor->rays_per_rev) +
+              " is out of range [8, " +
+              detail::FormatValue(std::floor(kMaxRaysPerSecond / s.sensor->rotation_hz)) +
+              "] at rotation_hz " + detail::FormatValue(s.sensor->rotation_hz) + " (" +
+              detail::FormatValue(rays_per_s) + " rays/s; at most " +
+              detail::FormatValue(kMaxRaysPerSecond) + ")");
+    }
   }
   if (s.localization_bearing_noise_std) {
     // Checked in the unit of the key; the localizer's own bound is 0.5 rad.
@@ -82,6 +153,7 @@ void ValidateSensing(const Scenario& s) {
     RequireInRange("kidnap.t_s", s.kidnap->t_s, 0.0, s.duration_s, /*lo_open=*/true,
                    /*hi_open=*/true);
     RequireFinite("kidnap.theta_deg", s.kidnap->to_W.theta);
+    RequireHeadingDeg("kidnap.theta_deg", s.kidnap->to_W.theta);
     RequireInsideArena("kidnap", s.kidnap->to_W.p, s.arena);
   } else if (s.expect.kidnap_recovery_s) {
     throw ValidationError("expect.kidnap_recovery_s",
@@ -105,10 +177,24 @@ void ExpectConfig::Validate() const {
 
 void OutputConfig::Validate() const {
   RequireInRange("sample_hz", sample_hz, 0.0, 1e6, /*lo_open=*/true);
+  // Positive but tiny rates would overflow the sample period in steps.
+  RequireInRange("sample_hz", sample_hz, 1e-3, 1e6);
 }
 
 void Scenario::Validate() const {
   if (name.empty()) throw ValidationError("name", "name: must not be empty");
+  // The name goes into summary.json (UTF-8 JSON) and into messages.
+  if (name.size() > kMaxNameBytes) {
+    throw ValidationError("name", "name: " + std::to_string(name.size()) + " bytes, at most " +
+                                      std::to_string(kMaxNameBytes) + " are allowed");
+  }
+  if (const std::size_t bad = FirstBadCharacter(name); bad != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(name[bad])));
+    throw ValidationError("name", "name: byte " + std::string(byte) + " at offset " +
+                                      std::to_string(bad) +
+                                      " is a control character or not valid UTF-8");
+  }
   RequireInRange("duration_s", duration_s, 0.0, 1e6, /*lo_open=*/true);
   Nested("physics", [&] { physics.Validate(); });
   if (duration_s < physics.step_s) {
@@ -116,16 +202,35 @@ void Scenario::Validate() const {
                                             " is shorter than one physics step (" +
                                             detail::FormatValue(physics.step_s) + " s)");
   }
+  if (duration_s / physics.step_s > kMaxSteps) {
+    throw ValidationError("duration_s",
+                          "duration_s: " + detail::FormatValue(duration_s) + " is out of range (0, " +
+                              detail::FormatValue(kMaxSteps * physics.step_s) +
+                              "] at physics.step_s " + detail::FormatValue(physics.step_s) +
+                              " (at most " + detail::FormatValue(kMaxSteps) + " steps)");
+  }
   Nested("arena", [&] { arena.Validate(); });
+  for (std::size_t i = 0; i < arena.obstacles.size(); ++i) {
+    const std::string prefix = "arena.obstacles[" + std::to_string(i) + "]";
+    RequireNearOrigin(prefix + ".p_W", arena.obstacles[i].p_W);
+    RequireHeadingDeg(prefix + ".yaw_deg", arena.obstacles[i].yaw_rad);
+  }
 
   if (beacons.size() < 3) {
     throw ValidationError("beacons", "beacons: " + std::to_string(beacons.size()) +
                                          " given, at least 3 are required");
   }
+  if (beacons.size() > kMaxBeacons) {
+    throw ValidationError("beacons", "beacons: " + std::to_string(beacons.size()) +
+                                         " given, at most " + std::to_string(kMaxBeacons) +
+                                         " are allowed (the localizer's triplet search grows "
+                                         "as the cube of their number)");
+  }
   std::map<int, std::size_t> first_with_id;
   for (std::size_t i = 0; i < beacons.size(); ++i) {
     const std::string prefix = "beacons[" + std::to_string(i) + "]";
     Nested(prefix, [&] { beacons[i].Validate(); });
+    RequireNearOrigin(prefix + ".p_W", beacons[i].p_W);
     const auto [it, inserted] = first_with_id.emplace(beacons[i].id, i);
     if (!inserted) {
       throw ValidationError(prefix + ".id", prefix + ".id: " + std::to_string(beacons[i].id) +
@@ -137,6 +242,7 @@ void Scenario::Validate() const {
 
   Nested("robot", [&] { robot.Validate(); });
   RequireFinite("robot.start.theta_deg", start_W.theta);
+  RequireHeadingDeg("robot.start.theta_deg", start_W.theta);
   RequireInsideArena("robot.start", start_W.p, arena);
 
   Nested("controller", [&] { controller.Validate(); });
@@ -153,6 +259,14 @@ void Scenario::Validate() const {
   Nested("output", [&] { output.Validate(); });
   ValidateSensing(*this);
   Nested("render", [&] { render.Validate(); });
+  if (static_cast<double>(render.snapshots_s.size()) > kMaxSnapshots) {
+    throw ValidationError("render.snapshots", "render.snapshots: " +
+                                                  std::to_string(render.snapshots_s.size()) +
+                                                  " given, at most " +
+                                                  detail::FormatValue(kMaxSnapshots) + " are allowed");
+  }
+  RequirePictureCount("render.every_s", render.every_s, duration_s, kMaxSnapshots);
+  RequirePictureCount("render.frames.every_s", render.frames_every_s, duration_s, kMaxFrames);
   for (std::size_t i = 0; i < render.snapshots_s.size(); ++i) {
     if (render.snapshots_s[i] > duration_s) {
       const std::string field = "render.snapshots[" + std::to_string(i) + "]";
@@ -168,6 +282,185 @@ void Scenario::Validate() const {
                               " is out of range (0, " + detail::FormatValue(physics_hz) +
                               "] (at most the physics rate 1/physics.step_s)");
   }
+}
+
+}  // namespace totalsim::scenarios
+
+namespace totalsim::scenarios {
+namespace {
+
+/// Appends "name=value;" items; doubles in %a (exact, NaN and signed zeros kept apart).
+class FingerprintWriter {
+ public:
+  void Add(const char* name, double v) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%a", v);
+    Item(name, text);
+  }
+  void Add(const char* name, long long v) { Item(name, std::to_string(v)); }
+  void Add(const char* name, const std::string& v) {
+    Item(name, std::to_string(v.size()) + ":" + v);
+  }
+  void Add(const char* name, const Eigen::Vector2d& v) {
+    Add(name, v.x());
+    Add(name, v.y());
+  }
+  void Add(const char* name, const Pose2& v) {
+    Add(name, v.p);
+    Add(name, v.theta);
+  }
+  void Add(const char* name, const std::optional<double>& v) {
+    if (v) {
+      Add(name, *v);
+    } else {
+      Item(name, "absent");
+    }
+  }
+  void Flag(const char* name, bool v) { Item(name, v ? "1" : "0"); }
+  template <typename E>
+  void Enum(const char* name, E v) {
+    Add(name, static_cast<long long>(v));
+  }
+  std::string str() && { return std::move(out_); }
+
+ private:
+  void Item(const char* name, const std::string& value) {
+    out_ += name;
+    out_ += '=';
+    out_ += value;
+    out_ += ';';
+  }
+  std::string out_;
+};
+
+}  // namespace
+
+std::string ScenarioFingerprint(const Scenario& s) {
+  FingerprintWriter w;
+  w.Add("name", s.name);
+  w.Add("seed", std::to_string(s.seed));
+  w.Add("duration_s", s.duration_s);
+  w.Add("physics.step_s", s.physics.step_s);
+  w.Add("physics.gravity_m_s2", s.physics.gravity_m_s2);
+  w.Add("physics.solver_iterations", static_cast<long long>(s.physics.solver_iterations));
+  w.Add("arena.size_m", s.arena.size_m);
+  w.Add("arena.wall_height_m", s.arena.wall_height_m);
+  w.Add("arena.wall_thickness_m", s.arena.wall_thickness_m);
+  w.Add("arena.obstacles", static_cast<long long>(s.arena.obstacles.size()));
+  for (const sim::ObstacleConfig& o : s.arena.obstacles) {
+    w.Enum("type", o.type);
+    w.Add("p_W", o.p_W);
+    w.Add("radius_m", o.radius_m);
+    w.Add("size_m", o.size_m);
+    w.Add("height_m", o.height_m);
+    w.Add("yaw_rad", o.yaw_rad);
+  }
+  w.Add("beacons", static_cast<long long>(s.beacons.size()));
+  for (const sim::BeaconConfig& b : s.beacons) {
+    w.Add("id", static_cast<long long>(b.id));
+    w.Add("p_W", b.p_W);
+    w.Add("radius_m", b.radius_m);
+    w.Add("height_m", b.height_m);
+  }
+  const robot::RobotParams& r = s.robot;
+  w.Add("robot.wheel_radius_m", r.wheel_radius_m);
+  w.Add("robot.wheel_base_m", r.wheel_base_m);
+  w.Add("robot.wheel_width_m", r.wheel_width_m);
+  w.Add("robot.mass_kg", r.mass_kg);
+  w.Add("robot.wheel_mass_kg", r.wheel_mass_kg);
+  for (int i = 0; i < 3; ++i) w.Add("robot.chassis_size_m", r.chassis_size_m[i]);
+  w.Add("robot.chassis_clearance_m", r.chassis_clearance_m);
+  w.Add("robot.wheel_friction", r.wheel_friction);
+  w.Add("robot.max_motor_torque_Nm", r.max_motor_torque_Nm);
+  w.Add("robot.max_wheel_speed_rad_s", r.max_wheel_speed_rad_s);
+  w.Add("robot.max_wheel_accel_rad_s2", r.max_wheel_accel_rad_s2);
+  w.Add("robot.encoder_ticks_per_rev", static_cast<long long>(r.encoder_ticks_per_rev));
+  w.Add("robot.encoder_tick_noise_std", r.encoder_tick_noise_std);
+  w.Add("robot.odometry_wheel_variance_m2_per_m", r.odometry_wheel_variance_m2_per_m);
+  w.Add("start_W", s.start_W);
+  const robot::ControllerParams& c = s.controller;
+  w.Add("controller.waypoints", static_cast<long long>(c.waypoints_W.size()));
+  for (const Eigen::Vector2d& p : c.waypoints_W) w.Add("waypoint", p);
+  w.Add("controller.speed_m_s", c.speed_m_s);
+  w.Add("controller.max_turn_rate_rad_s", c.max_turn_rate_rad_s);
+  w.Add("controller.heading_gain", c.heading_gain);
+  w.Add("controller.waypoint_tolerance_m", c.waypoint_tolerance_m);
+  w.Flag("controller.loop", c.loop);
+  w.Add("controller.turn_in_place_threshold_rad", c.turn_in_place_threshold_rad);
+  w.Add("controller.approach_distance_m", c.approach_distance_m);
+  w.Enum("controller.feedback", c.feedback);
+  const ExpectConfig& e = s.expect;
+  w.Add("expect.position_rmse_m", e.position_rmse_m);
+  w.Add("expect.heading_rmse_deg", e.heading_rmse_deg);
+  w.Add("expect.final_waypoint_error_m", e.final_waypoint_error_m);
+  w.Add("expect.final_position_error_m", e.final_position_error_m);
+  w.Add("expect.final_heading_error_deg", e.final_heading_error_deg);
+  w.Add("expect.fix_position_rmse_m", e.fix_position_rmse_m);
+  w.Add("expect.fix_heading_rmse_deg", e.fix_heading_rmse_deg);
+  w.Add("expect.min_fixes_accepted", e.min_fixes_accepted);
+  w.Add("expect.kidnap_recovery_s", e.kidnap_recovery_s);
+  w.Add("output.sample_hz", s.output.sample_hz);
+  w.Flag("sensor", s.sensor.has_value());
+  if (s.sensor) {
+    const sensor::SensorParams& p = *s.sensor;
+    w.Add("sensor.rotation_hz", p.rotation_hz);
+    w.Enum("sensor.direction", p.direction);
+    w.Add("sensor.rays_per_rev", static_cast<long long>(p.rays_per_rev));
+    w.Add("sensor.encoder_ticks_per_rev", static_cast<long long>(p.encoder_ticks_per_rev));
+    w.Add("sensor.angle_noise_std_deg", p.angle_noise_std_deg);
+    w.Add("sensor.max_range_m", p.max_range_m);
+    w.Add("sensor.height_m", p.height_m);
+    w.Add("sensor.x_m", p.x_m);
+    w.Add("sensor.y_m", p.y_m);
+    w.Add("sensor.miss_probability", p.miss_probability);
+    w.Add("sensor.initial_angle_deg", p.initial_angle_deg);
+  }
+  const localization::LocalizerParams& l = s.localization;
+  w.Enum("localization.fusion", l.fusion);
+  w.Add("localization.max_inv_abs_d", l.max_inv_abs_d);
+  w.Add("localization.innovation_gate_chi2", l.innovation_gate_chi2);
+  w.Add("localization.bearing_noise_std", l.bearing_noise_std);
+  w.Add("localization.bearing_reuse_inflation", l.bearing_reuse_inflation);
+  w.Add("localization.fix_position_std_floor", l.fix_position_std_floor);
+  w.Add("localization.fix_heading_std_floor", l.fix_heading_std_floor);
+  w.Add("localization.max_bearing_age_s", l.max_bearing_age_s);
+  w.Flag("localization.rolling_scan_compensation", l.rolling_scan_compensation);
+  w.Enum("localization.triplet_selection", l.triplet_selection);
+  w.Enum("localization.rotation", l.rotation);
+  w.Add("localization.odometry_noise.position_var_per_m", l.odometry_noise.position_var_per_m);
+  w.Add("localization.odometry_noise.position_var_per_rad", l.odometry_noise.position_var_per_rad);
+  w.Add("localization.odometry_noise.heading_var_per_m", l.odometry_noise.heading_var_per_m);
+  w.Add("localization.odometry_noise.heading_var_per_rad", l.odometry_noise.heading_var_per_rad);
+  w.Flag("localization.initial_pose_known", l.initial_pose_known);
+  w.Add("localization.initial_pose_W", l.initial_pose_W);
+  w.Add("localization.initial_position_std", l.initial_position_std);
+  w.Add("localization.initial_heading_std", l.initial_heading_std);
+  w.Add("localization.reinit_after_rejections", static_cast<long long>(l.reinit_after_rejections));
+  w.Add("localization.odometry_buffer_capacity", static_cast<long long>(l.odometry_buffer_capacity));
+  w.Add("localization_bearing_noise_std", s.localization_bearing_noise_std);
+  w.Flag("kidnap", s.kidnap.has_value());
+  if (s.kidnap) {
+    w.Add("kidnap.t_s", s.kidnap->t_s);
+    w.Add("kidnap.to_W", s.kidnap->to_W);
+  }
+  const RenderConfig& g = s.render;
+  w.Add("render.snapshots", static_cast<long long>(g.snapshots_s.size()));
+  for (double t : g.snapshots_s) w.Add("t", t);
+  w.Flag("render.snapshot_at_end", g.snapshot_at_end);
+  w.Add("render.every_s", g.every_s);
+  w.Add("render.frames_every_s", g.frames_every_s);
+  w.Add("render.width", static_cast<long long>(g.width));
+  w.Add("render.height", static_cast<long long>(g.height));
+  w.Enum("render.view", g.view);
+  const RenderOverlays& o = g.overlays;
+  for (const auto& [name, flag] :
+       {std::pair<const char*, bool>{"grid", o.grid}, {"legend", o.legend},
+        {"beacon_labels", o.beacon_labels}, {"critic_circle", o.critic_circle},
+        {"sensor_ray", o.sensor_ray}, {"rejected_fixes", o.rejected_fixes},
+        {"scale_bar", o.scale_bar}, {"axis_labels", o.axis_labels}}) {
+    w.Flag(name, flag);
+  }
+  return std::move(w).str();
 }
 
 }  // namespace totalsim::scenarios

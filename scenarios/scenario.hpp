@@ -4,6 +4,7 @@
 /// documented with units and ranges in scenarios/README.md. Later issues extend it
 /// (sensor:, localization:, render:), never rename a key.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -17,6 +18,27 @@
 #include "sim/world_config.hpp"
 
 namespace totalsim::scenarios {
+
+/// Most beacons a scenario may have. The localizer tries every pair of fresh bearings with each
+/// new one, so a simulated second costs about n^3 triangulations: 0.3 s of CPU at 32 beacons,
+/// 1.8 s at 64, 15 s at 128 (and 10,000 would never finish).
+inline constexpr std::size_t kMaxBeacons = 64;
+/// Most physics steps of a run (duration_s / physics.step_s): 1e9, i.e. 1e6 s at the default
+/// 1 ms step (about 11 h of CPU for the default scene).
+inline constexpr double kMaxSteps = 1e9;
+/// Most rays the sensor casts per simulated second (rays_per_rev * rotation_hz): 1e7, 280 times
+/// the default sensor.
+inline constexpr double kMaxRaysPerSecond = 1e7;
+/// Most pictures of each kind a run may draw: render.snapshots entries and render.every_s
+/// snapshots (10,000 each), render.frames.every_s frames (100,000: 55 min of video at 30 fps).
+inline constexpr double kMaxSnapshots = 1e4;
+inline constexpr double kMaxFrames = 1e5;
+
+/// Largest |x| or |y| of a beacon or obstacle position (m): 10 km, the sensor's longest range
+/// (the arena is at most 1 km wide; a beacon beyond a low wall may still be seen).
+inline constexpr double kMaxCoordinate = 1e4;
+/// Longest scenario name (bytes of UTF-8 without control characters).
+inline constexpr std::size_t kMaxNameBytes = 256;
 
 /// Pass criteria of a run (`expect:`); any subset. An absent criterion is not checked.
 struct ExpectConfig {
@@ -34,7 +56,7 @@ struct ExpectConfig {
 
 /// What the run writes.
 struct OutputConfig {
-  double sample_hz = 100.0;  ///< trajectory.csv / *.tum rows per simulated second; (0, physics rate]
+  double sample_hz = 100.0;  ///< trajectory.csv / *.tum rows per simulated second; [0.001, physics rate]
   void Validate() const;
 };
 
@@ -42,18 +64,19 @@ struct OutputConfig {
 /// odometry is not told; the sensor restarts its scan (a pass under way is dropped).
 struct KidnapConfig {
   double t_s = 0.0;  ///< when (s); (0, duration_s)
-  Pose2 to_W;        ///< where to, in W; inside the arena
+  Pose2 to_W;        ///< where to, in W; inside the arena; heading in [-360, 360] deg
 };
 
 struct Scenario {
-  std::string name = "unnamed";
+  std::string name = "unnamed";  ///< 1 to kMaxNameBytes bytes of UTF-8, no control characters
   std::uint64_t seed = 1;   ///< every random stream derives from it; `--seed` overrides
   double duration_s = 60.0; ///< simulated time (s); (0, 1e6]
   sim::PhysicsParams physics;
   sim::ArenaConfig arena;
-  std::vector<sim::BeaconConfig> beacons;  ///< three or more, unique ids
+  /// Three to kMaxBeacons, unique ids, x and y within kMaxCoordinate.
+  std::vector<sim::BeaconConfig> beacons;
   robot::RobotParams robot;
-  Pose2 start_W;            ///< initial pose of the robot base in W
+  Pose2 start_W;            ///< initial pose of the robot base in W; heading in [-360, 360] deg
   robot::ControllerParams controller;
   ExpectConfig expect;
   OutputConfig output;
@@ -68,9 +91,15 @@ struct Scenario {
   std::optional<KidnapConfig> kidnap;
   RenderConfig render;  ///< pictures of the run (`render:`); times within duration_s
 
-  /// Validates every part and the cross-field rules (unique beacon ids, at least three beacons,
-  /// start and waypoints inside the arena, sample rate not above the physics rate).
+  /// Validates every part and the cross-field rules (unique beacon ids, three to kMaxBeacons
+  /// beacons, obstacle and beacon positions within kMaxCoordinate, start and waypoints inside the arena, sample
+  /// rate not above the physics rate) and the limits that bound a run's time and memory
+  /// (kMaxSteps, kMaxRaysPerSecond, kMaxSnapshots, kMaxFrames).
   void Validate() const;
 };
+
+/// Every field of the scenario as text, doubles as exact hexadecimal floats: two scenarios
+/// are equal exactly when their fingerprints are (round-trip checks of the loader).
+std::string ScenarioFingerprint(const Scenario& scenario);
 
 }  // namespace totalsim::scenarios

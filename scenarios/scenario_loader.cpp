@@ -1,15 +1,19 @@
 #include "scenarios/scenario_loader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <initializer_list>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <unordered_map>
 #include <utility>
 
@@ -17,6 +21,37 @@
 
 namespace totalsim::scenarios {
 namespace {
+
+/// Deepest nesting of lists and maps a scenario may have; the deepest key of the format,
+/// arena.obstacles[i].position[j], is at depth 5. Bounds the recursion of RecordMarks below
+/// yaml-cpp's own parser limit (2000).
+constexpr int kMaxDepth = 16;
+/// Longest map key (characters); the longest key of the format has 32.
+constexpr std::size_t kMaxKeyLength = 64;
+/// Total length of the key paths the loader remembers for messages (bytes): bounds the memory
+/// of a tree whose aliases repeat long paths.
+constexpr std::size_t kMaxPathBytes = std::size_t{64} << 20;
+
+/// Text as it may appear in a one-line message: control characters, bytes that are not
+/// printable ASCII (NUL, invalid UTF-8) as \xNN, and at most max_length characters of it
+/// (then "... (N bytes)").
+std::string Printable(std::string_view text, std::size_t max_length = 80) {
+  std::string out;
+  const std::size_t n = std::min(text.size(), max_length);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (n < text.size()) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
 
 std::string Join(const std::string& parent, std::string_view key) {
   return parent.empty() ? std::string(key) : parent + "." + std::string(key);
@@ -75,7 +110,7 @@ std::string ParentPath(const std::string& path) {
 std::string Describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+      return "'" + Printable(node.Scalar()) + "'";
     case YAML::NodeType::Sequence:
       return "a list";
     case YAML::NodeType::Map:
@@ -110,32 +145,45 @@ class Context {
       : source_(std::move(source)), overrides_(overrides) {}
 
   /// Walks the tree once: remembers the mark of every key and list item, and rejects
-  /// duplicate and non-scalar keys.
-  void RecordMarks(const YAML::Node& node, const std::string& path) {
+  /// duplicate, non-scalar and overlong keys and nesting deeper than kMaxDepth.
+  void RecordMarks(const YAML::Node& node, const std::string& path, int depth = 0) {
+    if ((node.IsMap() || node.IsSequence()) && depth >= kMaxDepth) {
+      throw ScenarioError(path, At(node.Mark().line + 1) + ": " + Printable(path) +
+                                    ": nested more than " + std::to_string(kMaxDepth) +
+                                    " levels deep (no scenario key is below level 5)");
+    }
     if (node.IsMap()) {
       std::unordered_map<std::string, int> first_line;
       for (const auto& item : node) {
         const YAML::Node& key = item.first;
         const int line = key.Mark().line + 1;
         if (!key.IsScalar()) {
-          throw ScenarioError(path, At(line) + ": " + (path.empty() ? "" : path + ": ") +
+          throw ScenarioError(path, At(line) + ": " +
+                                        (path.empty() ? "" : Printable(path, 200) + ": ") +
                                         "keys must be plain names, got " + Describe(key));
+        }
+        if (key.Scalar().size() > kMaxKeyLength) {
+          throw ScenarioError(path, At(line) + ": " +
+                                        (path.empty() ? "" : Printable(path, 200) + ": ") +
+                                        "unknown key '" + Printable(key.Scalar(), 40) +
+                                        "' (keys are at most " + std::to_string(kMaxKeyLength) +
+                                        " characters)");
         }
         const std::string child = Join(path, key.Scalar());
         const auto [it, inserted] = first_line.emplace(key.Scalar(), line);
         if (!inserted) {
-          throw ScenarioError(child, At(line) + ": " + child +
+          throw ScenarioError(child, At(line) + ": " + Printable(child, 200) +
                                          ": duplicate key (first given at line " +
                                          std::to_string(it->second) + ")");
         }
-        marks_.emplace(child, key.Mark());
-        RecordMarks(item.second, child);
+        Remember(child, key.Mark());
+        RecordMarks(item.second, child, depth + 1);
       }
     } else if (node.IsSequence()) {
       for (std::size_t i = 0; i < node.size(); ++i) {
         const std::string child = Indexed(path, i);
-        marks_.emplace(child, node[i].Mark());
-        RecordMarks(node[i], child);
+        Remember(child, node[i].Mark());
+        RecordMarks(node[i], child, depth + 1);
       }
     }
   }
@@ -154,7 +202,7 @@ class Context {
       }
     }
     for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
-      const std::string set = "--set " + it->path + "=" + it->value;
+      const std::string set = "--set " + Printable(it->path) + "=" + Printable(it->value);
       if (IsUnder(path, it->path)) return source_ + " (" + set + ")";
       if (IsUnder(it->path, path))
         return in_marks ? in_file + " (after " + set + ")" : source_ + " (" + set + ")";
@@ -165,12 +213,15 @@ class Context {
   /// Location of an override that could not be applied.
   [[noreturn]] void FailOverride(const Override& o, const std::string& path,
                                  const std::string& detail) const {
-    throw ScenarioError(path, source_ + " (--set " + o.path + "=" + o.value +
-                                  "): " + (path.empty() ? "" : path + ": ") + detail);
+    throw ScenarioError(path, source_ + " (--set " + Printable(o.path) + "=" +
+                                  Printable(o.value) + "): " +
+                                  (path.empty() ? "" : Printable(path) + ": ") + detail);
   }
 
+  /// Throws the error at path; the path is shown printable (it holds the user's keys).
   [[noreturn]] void Fail(const std::string& path, const std::string& detail) const {
-    throw ScenarioError(path, Where(path) + ": " + (path.empty() ? "" : path + ": ") + detail);
+    throw ScenarioError(path, Where(path) + ": " +
+                                  (path.empty() ? "" : Printable(path, 200) + ": ") + detail);
   }
 
   const std::string& source() const { return source_; }
@@ -184,6 +235,17 @@ class Context {
   }
   std::string At(int line) const { return source_ + ":" + std::to_string(line); }
 
+  void Remember(const std::string& path, const YAML::Mark& mark) {
+    path_bytes_ += path.size();
+    if (path_bytes_ > kMaxPathBytes) {
+      throw ScenarioError("", source_ + ": too large: its key paths add up to more than " +
+                                  std::to_string(kMaxPathBytes >> 20) +
+                                  " MiB (long keys repeated by YAML aliases?)");
+    }
+    marks_.emplace(path, mark);
+  }
+
+  std::size_t path_bytes_ = 0;
   std::string source_;
   std::vector<Override> overrides_;
   std::unordered_map<std::string, YAML::Mark> marks_;
@@ -323,8 +385,11 @@ class MapIn {
         best = a;
       }
     }
-    ctx_.Fail(PathOf(key), "unknown key" + (best.empty() ? "" : " (did you mean " + best + "?)") +
-                               "; allowed here: " + listed);
+    // Located by the key as written, shown printable and short.
+    const std::string shown = PathOf(Printable(key, 40));
+    throw ScenarioError(shown, ctx_.Where(PathOf(key)) + ": " + shown + ": unknown key" +
+                                   (best.empty() ? "" : " (did you mean " + best + "?)") +
+                                   "; allowed here: " + listed);
   }
 
   const Context& ctx_;
@@ -661,17 +726,27 @@ void LoadTop(const Context& ctx, const YAML::Node& root, Scenario& s) {
 
 /// Writes one override into the tree, creating maps on the way; list items must exist.
 void ApplyOverride(const Context& ctx, YAML::Node& root, const Override& o) {
+  if (o.value.size() > kMaxOverrideBytes) {
+    ctx.FailOverride(o, o.path,
+                     "the value is " + std::to_string(o.value.size()) + " bytes, at most " +
+                         std::to_string(kMaxOverrideBytes) + " are allowed");
+  }
   const auto segments = ParsePath(o.path);
   if (!segments) {
-    ctx.FailOverride(o, o.path,
+    ctx.FailOverride(o, Printable(o.path),
                      "malformed key path in --set (expected e.g. robot.wheel_radius_m or "
                      "arena.obstacles[0].radius_m)");
   }
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
+  } catch (const YAML::DeepRecursion& e) {
+    ctx.FailOverride(o, o.path,
+                     "the value is not valid YAML: nested too deeply (the parser stops at " +
+                         std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
-    ctx.FailOverride(o, o.path, "the value '" + o.value + "' is not valid YAML: " + e.msg);
+    ctx.FailOverride(o, o.path,
+                     "the value '" + Printable(o.value) + "' is not valid YAML: " + e.msg);
   }
   YAML::Node node = root;
   std::string path;
@@ -776,23 +851,69 @@ std::string WithUserValue(const std::string& detail, const std::optional<YAML::N
 Override ParseOverride(std::string_view assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    throw ScenarioError("", "--set " + std::string(assignment) +
+    throw ScenarioError("", "--set " + Printable(assignment) +
                                 ": expected key.path=value, e.g. robot.wheel_radius_m=0.04");
   }
-  return {std::string(assignment.substr(0, eq)), std::string(assignment.substr(eq + 1))};
+  const std::string_view value = assignment.substr(eq + 1);
+  if (value.size() > kMaxOverrideBytes) {
+    throw ScenarioError("", "--set " + Printable(assignment) + ": the value is " +
+                                std::to_string(value.size()) + " bytes, at most " +
+                                std::to_string(kMaxOverrideBytes) + " are allowed");
+  }
+  return {std::string(assignment.substr(0, eq)), std::string(value)};
 }
 
 namespace {
 
+/// Throws unless the tree, aliases expanded, holds at most kMaxScenarioValues values. An explicit
+/// stack, not recursion; stops counting at the limit, so an alias bomb costs little.
+void RequireBoundedSize(const YAML::Node& root, const std::string& source_name,
+                        const char* what) {
+  std::vector<YAML::Node> stack{root};
+  std::size_t count = 0;
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (++count > kMaxScenarioValues) {
+      throw ScenarioError("", source_name + ": " + what + " more than " +
+                                  std::to_string(kMaxScenarioValues) +
+                                  " values (YAML aliases expanded); that is the limit");
+    }
+    if (node.IsMap()) {
+      for (const auto& item : node) {
+        stack.push_back(item.first);
+        stack.push_back(item.second);
+      }
+    } else if (node.IsSequence()) {
+      for (const auto& item : node) stack.push_back(item);
+    }
+  }
+}
+
+void RequireBoundedText(std::uintmax_t bytes, const std::string& source_name) {
+  if (bytes > kMaxScenarioBytes) {
+    throw ScenarioError("", source_name + ": " + std::to_string(bytes) +
+                                " bytes, larger than the " +
+                                std::to_string(kMaxScenarioBytes >> 20) + " MiB (" +
+                                std::to_string(kMaxScenarioBytes) +
+                                " bytes) a scenario file may have");
+  }
+}
+
 /// Parses the text, checks its overall shape, records the key marks and applies the overrides.
 YAML::Node ParseTree(Context& ctx, std::string_view yaml, const std::string& source_name,
                      const std::vector<Override>& overrides) {
+  RequireBoundedText(yaml.size(), source_name);
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml));
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioError("", source_name + ":" + std::to_string(e.mark.line + 1) +
+                                ": YAML syntax error: nested too deeply (the parser stops at " +
+                                std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(
-        "", source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw ScenarioError("", source_name + ":" + std::to_string(e.mark.line + 1) +
+                                ": YAML syntax error: " + Printable(e.msg, 200));
   }
   if (root.IsNull()) {
     throw ScenarioError("", source_name + ": the file is empty; a scenario is a map of keys");
@@ -801,27 +922,74 @@ YAML::Node ParseTree(Context& ctx, std::string_view yaml, const std::string& sou
     throw ScenarioError("", source_name + ":" + std::to_string(root.Mark().line + 1) +
                                 ": a scenario is a map of keys, got " + Describe(root));
   }
+  RequireBoundedSize(root, source_name, "the file holds");
   ctx.RecordMarks(root, "");
   for (const Override& o : overrides) ApplyOverride(ctx, root, o);
+  if (!overrides.empty()) RequireBoundedSize(root, source_name, "with the --set overrides, holds");
   return root;
 }
 
-std::string ReadScenarioText(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    throw ScenarioError("", path.string() + ": no such scenario file");
+/// A file descriptor that closes itself.
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_(fd) {}
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
   }
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ScenarioError("", path.string() + ": is a directory, not a scenario file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw ScenarioError("", path.string() + ": cannot read the file");
-  return text.str();
-}
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
 
 }  // namespace
+
+std::string ReadScenarioFile(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  // O_NONBLOCK: opening a FIFO without a writer must not wait for one (it is rejected below).
+  const Fd fd(::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
+  if (fd.get() < 0) {
+    const int error = errno;
+    if (error == ENOENT || error == ENOTDIR) {
+      throw ScenarioError("", name + ": no such scenario file");
+    }
+    throw ScenarioError("", name + ": cannot open the file: " + std::strerror(error));
+  }
+  // Checked on the open descriptor, so the file cannot change kind between check and read.
+  struct stat st {};
+  if (::fstat(fd.get(), &st) != 0) {
+    throw ScenarioError("", name + ": cannot read the file: " + std::strerror(errno));
+  }
+  if (S_ISDIR(st.st_mode)) throw ScenarioError("", name + ": is a directory, not a scenario file");
+  if (!S_ISREG(st.st_mode)) {
+    throw ScenarioError("", name + ": not a regular file (a FIFO, device or socket); a scenario "
+                                   "is read from a regular file");
+  }
+  RequireBoundedText(static_cast<std::uintmax_t>(st.st_size), name);
+  // Reads at most one byte more than the limit: a file that grows while it is read is caught.
+  const auto expected = static_cast<std::size_t>(st.st_size);
+  std::string text(std::min(expected, kMaxScenarioBytes) + 1, '\0');
+  std::size_t size = 0;
+  for (;;) {
+    if (size == text.size()) {
+      if (size > kMaxScenarioBytes) break;
+      text.resize(std::min(2 * size, kMaxScenarioBytes + 1));
+    }
+    const ssize_t got = ::read(fd.get(), text.data() + size, text.size() - size);
+    if (got < 0) {
+      const int error = errno;
+      if (error == EINTR) continue;
+      throw ScenarioError("", name + ": cannot read the file: " + std::strerror(error));
+    }
+    if (got == 0) break;
+    size += static_cast<std::size_t>(got);
+  }
+  text.resize(size);
+  RequireBoundedText(size, name);
+  return text;
+}
 
 Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
                             const std::vector<Override>& overrides) {
@@ -841,18 +1009,22 @@ Scenario LoadScenarioString(std::string_view yaml, const std::string& source_nam
 
 Scenario LoadScenarioFile(const std::filesystem::path& path,
                           const std::vector<Override>& overrides) {
-  return LoadScenarioString(ReadScenarioText(path), path.string(), overrides);
+  return LoadScenarioString(ReadScenarioFile(path), path.string(), overrides);
+}
+
+std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,
+                                        const std::vector<Override>& overrides) {
+  LoadScenarioString(yaml, source_name, overrides);  // the same checks as a run
+  Context ctx(source_name, overrides);
+  const YAML::Node root = ParseTree(ctx, yaml, source_name, overrides);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
 }
 
 std::string EffectiveScenarioYaml(const std::filesystem::path& path,
                                   const std::vector<Override>& overrides) {
-  const std::string text = ReadScenarioText(path);
-  LoadScenarioString(text, path.string(), overrides);  // the same checks as a run
-  Context ctx(path.string(), overrides);
-  const YAML::Node root = ParseTree(ctx, text, path.string(), overrides);
-  YAML::Emitter out;
-  out << root;
-  return std::string(out.c_str()) + "\n";
+  return EffectiveScenarioYamlString(ReadScenarioFile(path), path.string(), overrides);
 }
 
 }  // namespace totalsim::scenarios

@@ -8,6 +8,7 @@
 /// Command-line overrides (`--set key.path=value`) are applied to the YAML tree before the
 /// structs are filled, so they go through exactly the same checks.
 
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,18 @@ class ScenarioError : public std::runtime_error {
   std::string key_path_;
 };
 
+/// Largest scenario file (and YAML text) the loader reads: 4 MiB. A bigger one is an error
+/// that names its size; the limit bounds the memory of the YAML tree (about 0.5 KB a value).
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{4} << 20;
+
+/// Most values (scalars, lists and maps, with YAML aliases expanded) a scenario may hold after
+/// its overrides: 250,000 (10,000 obstacles take about 100,000). Bounds the loader's work and
+/// memory on alias bombs ("billion laughs") and on files of many tiny values.
+inline constexpr std::size_t kMaxScenarioValues = 250'000;
+
+/// Longest `--set` value the loader accepts (bytes): 1 MiB.
+inline constexpr std::size_t kMaxOverrideBytes = std::size_t{1} << 20;
+
 /// One `--set key.path=value` override. The value is YAML text (a number, a string, a list
 /// such as `[[0,0],[1,1]]` or a map); the path uses `.` between keys and `[i]` for list items.
 struct Override {
@@ -39,9 +52,16 @@ struct Override {
   std::string value;
 };
 
-/// Splits "key.path=value" at the first '='. Throws ScenarioError when there is no '=' or the
-/// path is empty.
+/// Splits "key.path=value" at the first '=' (later '=' belong to the value). Throws
+/// ScenarioError when there is no '=', the path is empty or the value is longer than
+/// kMaxOverrideBytes.
 Override ParseOverride(std::string_view assignment);
+
+/// The bytes of the scenario file at path, read once through one file descriptor. Throws
+/// ScenarioError naming the path when it does not exist, is a directory or not a regular file
+/// (a FIFO, a device, a socket: never blocks on one), cannot be read, or is larger than
+/// kMaxScenarioBytes (also when it grows past it while being read).
+std::string ReadScenarioFile(const std::filesystem::path& path);
 
 /// Loads, overrides and validates the scenario file at path. Throws ScenarioError on any
 /// problem (missing or unreadable file, YAML syntax, schema, range, cross-field rules).
@@ -55,7 +75,13 @@ std::string EffectiveScenarioYaml(const std::filesystem::path& path,
                                   const std::vector<Override>& overrides = {});
 
 /// As LoadScenarioFile, from YAML text; source_name stands for the file name in messages.
+/// Text longer than kMaxScenarioBytes is rejected like a file that large.
 Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
                             const std::vector<Override>& overrides = {});
+
+/// As EffectiveScenarioYaml, from YAML text (e.g. the text of ReadScenarioFile, so that a
+/// caller that loads and records a scenario reads the file only once).
+std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,
+                                        const std::vector<Override>& overrides = {});
 
 }  // namespace totalsim::scenarios

@@ -27,10 +27,11 @@ void SensorParams::Validate() const {
   RequireInRange("angle_noise_std_deg", angle_noise_std_deg, 0.0, 45.0);
   RequireInRange("max_range_m", max_range_m, 0.0, 1e4, /*lo_open=*/true);
   RequireInRange("height_m", height_m, 0.0, 100.0, /*lo_open=*/true);
-  RequireFinite("x_m", x_m);
-  RequireFinite("y_m", y_m);
+  RequireInRange("x_m", x_m, -10.0, 10.0);
+  RequireInRange("y_m", y_m, -10.0, 10.0);
   RequireInRange("miss_probability", miss_probability, 0.0, 1.0);
-  RequireFinite("initial_angle_deg", initial_angle_deg);
+  // Bounded: the first ray index is computed from it in 64-bit integers.
+  RequireInRange("initial_angle_deg", initial_angle_deg, -360.0, 360.0);
 }
 
 void SensorParams::ValidateAgainst(const std::vector<sim::BeaconConfig>& beacons) const {

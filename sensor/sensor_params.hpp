@@ -44,13 +44,13 @@ struct SensorParams {
   double max_range_m = 10.0;
   /// Height of the beam above the ground (m); must be below every beacon's top; (0, 100].
   double height_m = 0.25;
-  /// Turret axis position in the base frame B (m), x forward, y left; finite. Bearings are
-  /// measured from this point.
+  /// Turret axis position in the base frame B (m), x forward, y left; each in [-10, 10] (the
+  /// chassis is at most 10 m long). Bearings are measured from this point.
   double x_m = 0.0;
   double y_m = 0.0;
   /// Probability that a completed beacon pass is not reported; [0, 1].
   double miss_probability = 0.0;
-  /// Turret angle relative to the chassis x axis at t = 0 (deg, counter-clockwise); finite.
+  /// Turret angle relative to the chassis x axis at t = 0 (deg, counter-clockwise); [-360, 360].
   double initial_angle_deg = 0.0;
 
   /// Throws ValidationError naming the field, its value and the allowed range.

@@ -17,6 +17,8 @@ void RequireFinite2(const std::string& field, const Eigen::Vector2d& v) {
 
 void PhysicsParams::Validate() const {
   RequireInRange("step_s", step_s, 0.0, 0.02, /*lo_open=*/true);
+  // Positive but tiny steps would make step counts overflow (1e6 steps per simulated second).
+  RequireInRange("step_s", step_s, 1e-6, 0.02);
   RequireInRange("gravity_m_s2", gravity_m_s2, 0.0, 100.0);
   RequireInRange("solver_iterations", solver_iterations, 1, 1000);
 }
@@ -35,6 +37,11 @@ void ArenaConfig::Validate() const {
   RequireInRange("size_m[1]", size_m.y(), 0.0, 1000.0, /*lo_open=*/true);
   RequireInRange("wall_height_m", wall_height_m, 0.0, 100.0, /*lo_open=*/true);
   RequireInRange("wall_thickness_m", wall_thickness_m, 0.0, 10.0, /*lo_open=*/true);
+  if (obstacles.size() > kMaxObstacles) {
+    throw ValidationError("obstacles", "obstacles: " + std::to_string(obstacles.size()) +
+                                           " given, at most " + std::to_string(kMaxObstacles) +
+                                           " are allowed");
+  }
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     try {
       obstacles[i].Validate();

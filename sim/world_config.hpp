@@ -5,6 +5,7 @@
 /// allowed range; the scenario loader fills these same structs (no second copy of defaults).
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,8 @@ namespace totalsim::sim {
 
 /// Physics stepping.
 struct PhysicsParams {
-  double step_s = 0.001;        ///< fixed physics step (s); (0, 0.02]
+  /// Fixed physics step (s); [1e-6, 0.02] (0 and negatives are reported against (0, 0.02]).
+  double step_s = 0.001;
   double gravity_m_s2 = 9.81;   ///< gravity along -Z (m/s^2); [0, 100]
   int solver_iterations = 10;   ///< Bullet constraint solver iterations; [1, 1000]
   void Validate() const;
@@ -30,12 +32,17 @@ struct ObstacleConfig {
   void Validate() const;
 };
 
+/// Most obstacles an arena may hold. Each ray of the sensor is tested against every obstacle
+/// and Bullet refreshes every static body's bounds each step: at 10,000 pillars a simulated
+/// second costs about 3.4 s of CPU with the default sensor (0.04 s with a handful).
+inline constexpr std::size_t kMaxObstacles = 10000;
+
 /// The walled rectangle the robot drives in, centred on the origin.
 struct ArenaConfig {
   Eigen::Vector2d size_m{4.0, 4.0};  ///< inner size along x, y (m); each in (0, 1000]
   double wall_height_m = 0.3;        ///< (m); (0, 100]; 0 is not allowed (use a large arena)
   double wall_thickness_m = 0.05;    ///< (m); (0, 10]
-  std::vector<ObstacleConfig> obstacles;
+  std::vector<ObstacleConfig> obstacles;  ///< at most kMaxObstacles
   void Validate() const;
 };
 
