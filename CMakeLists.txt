@@ -29,9 +29,10 @@ if(TOTALSIM_SANITIZE OR TOTALSIM_FUZZ)
   # The sanitizers' default options (halt on the first error, LeakSanitizer's suppression of
   # libOSMesa's own leak) are compiled into every executable: a sanitized totalsim behaves the
   # same under ctest, when a test spawns it, and when a user runs it, without any environment.
-  add_library(totalsim_sanitizer_defaults STATIC cmake/sanitizer_defaults.cpp)
+  # An object library: its object goes into every executable itself. From an archive it would
+  # never be pulled, because the shared sanitizer runtime already defines weak defaults.
+  add_library(totalsim_sanitizer_defaults OBJECT cmake/sanitizer_defaults.cpp)
   link_libraries(totalsim_sanitizer_defaults)
-  add_link_options(-Wl,--undefined=__asan_default_options)
 endif()
 if(TOTALSIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

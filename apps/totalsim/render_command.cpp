@@ -188,6 +188,9 @@ int Render(const RenderArgs& args) {
     if (args.frames || !args.video.empty() || args.fps) {
       plan.frames_every_s = 1.0 / args.fps.value_or(kDefaultFramesPerSimSecond);
     }
+    if (const char* error = PicturePlan::FrameCountError(plan.frames_every_s, rows.back().t_s)) {
+      throw BadInput("--fps " + std::to_string(1.0 / plan.frames_every_s) + ": " + error);
+    }
   } catch (const scenarios::ScenarioError& e) {
     std::cerr << "totalsim render: error: " << e.what() << "\n";
     return kExitUsage;

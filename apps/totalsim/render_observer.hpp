@@ -43,6 +43,15 @@ struct PicturePlan {
   /// The plan of a scenario's render: section, writing into out_dir.
   static PicturePlan FromScenario(const scenarios::Scenario& scenario,
                                   std::filesystem::path out_dir);
+
+  /// Why --fps / --frames cannot draw frames every frames_every_s over duration_s (more than
+  /// scenarios::kMaxFrames frames, the limit the render: section has too), or nullptr when they can.
+  static const char* FrameCountError(double frames_every_s, double duration_s) {
+    if (frames_every_s <= 0.0) return nullptr;
+    return duration_s / frames_every_s + 1.0 > scenarios::kMaxFrames
+               ? "more than 100000 frames over the run: lower --fps"
+               : nullptr;
+  }
 };
 
 /// The trajectory so far and the pictures of it. Create once per run; the GL context is made

@@ -51,11 +51,14 @@ int Run(const RunArgs& args) {
   }
   Scenario scenario;
   std::vector<Override> overrides;
+  // Read once: scenario.yaml records exactly the text that ran, even if the file is edited.
+  std::string scenario_text;
   try {
     for (const std::string& assignment : args.overrides) {
       overrides.push_back(ParseOverride(assignment));
     }
-    scenario = LoadScenarioFile(args.scenario_file, overrides);
+    scenario_text = ReadScenarioFile(args.scenario_file);
+    scenario = LoadScenarioString(scenario_text, args.scenario_file, overrides);
   } catch (const ScenarioError& e) {
     std::cerr << "totalsim run: error: " << e.what() << "\n";
     return kExitUsage;
@@ -75,7 +78,7 @@ int Run(const RunArgs& args) {
     resolved.push_back({"seed", std::to_string(scenario.seed)});
     effective_yaml = "# The effective scenario of this run: " + args.scenario_file +
                      " after --set and --seed.\n" +
-                     EffectiveScenarioYaml(args.scenario_file, resolved);
+                     EffectiveScenarioYamlString(scenario_text, args.scenario_file, resolved);
   } catch (const ScenarioError& e) {
     std::cerr << "totalsim run: error: " << e.what() << "\n";
     return kExitUsage;
@@ -95,6 +98,11 @@ int Run(const RunArgs& args) {
     plan.frames_every_s = 1.0 / args.fps.value_or(kDefaultFramesPerSimSecond);
   } else if (args.fps) {
     plan.frames_every_s = 1.0 / *args.fps;
+  }
+  if (const char* error = PicturePlan::FrameCountError(plan.frames_every_s, scenario.duration_s)) {
+    std::cerr << "totalsim run: error: --fps " << 1.0 / plan.frames_every_s << ": " << error
+              << "\n";
+    return kExitUsage;
   }
   std::optional<RenderObserver> renderer;
   if (!args.no_render) {

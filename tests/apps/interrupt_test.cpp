@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -373,6 +374,7 @@ int FinishedRunFiles(const fs::path& dir) {
 
 TEST_F(InterruptTest, SweepSigintAfterThreeRunsKeepsThemAndResumesToTheCleanResult) {
   const fs::path out = dir_ / "sweep";
+  int kept = -1;
   {
     // "sweep: run 0 PASS (1/8)\n" is 24 bytes: room for two lines, the third blocks.
     Child child(SweepArgs(out), 2 * 24 + 10, dir_ / "stdout");
@@ -381,15 +383,25 @@ TEST_F(InterruptTest, SweepSigintAfterThreeRunsKeepsThemAndResumesToTheCleanResu
     const std::string err = child.DrainAndWait();
     ASSERT_TRUE(child.exited()) << "killed by signal " << child.term_signal();
     EXPECT_EQ(child.exit_code(), 128 + SIGINT) << err;
-    EXPECT_THAT(err, HasSubstr("interrupted by SIGINT: 3 of 8 runs finished and kept"));
+    // Three runs are done when the third progress line blocks; on a loaded machine the signal
+    // can still find the fourth finishing (runs in flight are kept): the message, the files and
+    // the resume must agree on the count.
+    const std::string marker = "interrupted by SIGINT: ";
+    const std::size_t at = err.find(marker);
+    ASSERT_NE(at, std::string::npos) << err;
+    kept = std::atoi(err.c_str() + at + marker.size());
+    EXPECT_THAT(err, HasSubstr(marker + std::to_string(kept) + " of 8 runs finished and kept"));
+    EXPECT_GE(kept, 3);
+    EXPECT_LE(kept, 4);
   }
-  EXPECT_EQ(FinishedRunFiles(out), 3);
+  EXPECT_EQ(FinishedRunFiles(out), kept);
   EXPECT_EQ(Temporaries(out), std::set<std::string>{});
   EXPECT_FALSE(fs::exists(out / "results.csv"));
 
   const CliResult resumed = Cli(SweepArgs(out));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_THAT(resumed.out, HasSubstr("(3 already done, 5 run now)"));
+  EXPECT_THAT(resumed.out, HasSubstr("(" + std::to_string(kept) + " already done, " +
+                                     std::to_string(8 - kept) + " run now)"));
   ASSERT_EQ(Cli(SweepArgs(dir_ / "clean")).exit_code, 0);
   EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(dir_ / "clean" / "results.csv"));
   EXPECT_EQ(ReadFile(out / "summary.csv"), ReadFile(dir_ / "clean" / "summary.csv"));

@@ -497,8 +497,14 @@ TEST_F(TriangulateCliTest, MegabyteLinesAreSkippedAndTheRestIsRead) {
 }
 
 TEST_F(TriangulateCliTest, MemoryStaysBoundedForAHugeLine) {
-  // One 128 MiB line: a reader that stored it would need at least that much; the command keeps
-  // 64 KiB of it. The bound of 64 MiB leaves room for a sanitizer build's own overhead.
+  // One 128 MiB line: a reader that stored it would need at least that much more than on a
+  // small input; the command keeps 64 KiB of it. The baseline is measured first (a sanitizer
+  // build's own overhead is ~100 MB): the huge line may add at most 32 MiB to it.
+  const fs::path small = dir_ / "small.csv";
+  WriteFile(small, "0.1,0.2,0.3\n");
+  ASSERT_EQ(RunCli({"triangulate", "--beacons", kRegularArg}, small).exit_code, 0);
+  rusage baseline{};
+  ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &baseline), 0);
   const fs::path in = dir_ / "huge.csv";
   {
     std::ofstream file(in, std::ios::binary);
@@ -512,7 +518,8 @@ TEST_F(TriangulateCliTest, MemoryStaysBoundedForAHugeLine) {
   EXPECT_EQ(ParseCsv(run.out).size(), 2u);
   rusage usage{};
   ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &usage), 0);
-  EXPECT_LT(usage.ru_maxrss, 64 * 1024) << "max RSS of a child, KiB";
+  EXPECT_LT(usage.ru_maxrss, baseline.ru_maxrss + 32 * 1024)
+      << "max RSS of a child, KiB (on a one-row input: " << baseline.ru_maxrss << " KiB)";
 }
 
 TEST_F(TriangulateCliTest, BinaryInputIsInvalidRowsWithPrintableMessages) {
