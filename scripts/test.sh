@@ -15,9 +15,10 @@ for preset in $builds; do
     *) echo "test.sh: TOTALSIM_TEST_BUILDS: unknown build '$preset' (allowed: release asan fuzz)" >&2
        exit 2 ;;
   esac
-  echo "== building $preset"
+  echo "== building $preset ($(date -u +%H:%M:%S))"
   scripts/build.sh "$preset" || exit $?
 done
+echo "== testing ($(date -u +%H:%M:%S))"
 
 # One ctest run over all the trees: one schedule for both cores, one summary line.
 mkdir -p build/all
