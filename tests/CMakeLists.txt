@@ -5,6 +5,11 @@ function(totalsim_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} totalsim_test_support GTest::gtest_main GTest::gmock
                                         totalsim_warnings)
+  if(TOTALSIM_SANITIZE)
+    # Test code itself at -O1 under the sanitizers: it compiles in 2/3 of the time, and only the
+    # libraries' optimization level matters for the results (see README, determinism).
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
