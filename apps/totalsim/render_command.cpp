@@ -23,8 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDefaultFramesPerSimSecond = 10.0;
-
 struct RenderArgs {
   std::string run_dir;
   std::string out_dir;
@@ -186,7 +184,7 @@ int Render(const RenderArgs& args) {
       }
     }
     if (args.frames || !args.video.empty() || args.fps) {
-      plan.frames_every_s = 1.0 / args.fps.value_or(kDefaultFramesPerSimSecond);
+      plan.frames_every_s = 1.0 / args.fps.value_or(PicturePlan::kDefaultFramesPerSimSecond);
     }
     if (const char* error = PicturePlan::FrameCountError(plan.frames_every_s, rows.back().t_s)) {
       throw BadInput("--fps " + std::to_string(1.0 / plan.frames_every_s) + ": " + error);

@@ -44,6 +44,9 @@ struct PicturePlan {
   static PicturePlan FromScenario(const scenarios::Scenario& scenario,
                                   std::filesystem::path out_dir);
 
+  /// Frames per simulated second of --frames when --fps is not given (run and render).
+  static constexpr double kDefaultFramesPerSimSecond = 10.0;
+
   /// Why --fps / --frames cannot draw frames every frames_every_s over duration_s (more than
   /// scenarios::kMaxFrames frames, the limit the render: section has too), or nullptr when they can.
   static const char* FrameCountError(double frames_every_s, double duration_s) {

@@ -23,9 +23,6 @@
 namespace totalsim::app {
 namespace {
 
-/// Frames per simulated second of --frames when --fps is not given.
-constexpr double kDefaultFramesPerSimSecond = 10.0;
-
 struct RunArgs {
   std::string scenario_file;
   std::string out_dir;
@@ -95,7 +92,7 @@ int Run(const RunArgs& args) {
 
   PicturePlan plan = PicturePlan::FromScenario(scenario, args.out_dir);
   if (args.frames || !args.video.empty()) {
-    plan.frames_every_s = 1.0 / args.fps.value_or(kDefaultFramesPerSimSecond);
+    plan.frames_every_s = 1.0 / args.fps.value_or(PicturePlan::kDefaultFramesPerSimSecond);
   } else if (args.fps) {
     plan.frames_every_s = 1.0 / *args.fps;
   }
