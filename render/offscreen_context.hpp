@@ -1,18 +1,31 @@
 #pragma once
 /// A headless OpenGL context (core profile, 3.3 or newer). The drawing code only needs one
 /// to be current; it renders into its own framebuffer objects and never touches a window or
-/// a default framebuffer, so another back end (EGL surfaceless on llvmpipe) can be added here
-/// without changing it.
+/// a default framebuffer. Two back ends: OSMesa (Mesa's off-screen library, removed upstream in
+/// Mesa 25.1) and EGL (Mesa's surfaceless platform on llvmpipe, or a GPU's EGL device). Each
+/// context calls GL through its own back end's entry points, so both can be used in one process.
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace totalsim::render {
 
-/// The available back ends.
+/// The back ends.
 enum class ContextBackend {
+  kAuto,    ///< the first that works, in the order OSMesa, EGL
   kOsmesa,  ///< Mesa's off-screen library (llvmpipe); no display, no GPU needed
+  kEgl,     ///< EGL without a surface: a hardware device if offered, else Mesa's surfaceless
 };
+
+/// "auto", "osmesa" or "egl".
+const char* ToString(ContextBackend backend);
+/// The back end of a name as ToString() writes it; nullopt for any other text.
+std::optional<ContextBackend> ParseContextBackend(std::string_view name);
+/// True when this build includes the back end (kAuto: when it includes any). Which ones are
+/// built depends on the libraries found at build time (libosmesa6-dev, libegl-dev).
+bool ContextBackendBuilt(ContextBackend backend);
 
 /// An OpenGL context that needs no display. Not copyable; one thread at a time.
 class OffscreenContext {
@@ -21,9 +34,10 @@ class OffscreenContext {
   OffscreenContext(const OffscreenContext&) = delete;
   OffscreenContext& operator=(const OffscreenContext&) = delete;
 
-  /// Makes the context current on the calling thread. Throws std::runtime_error on failure.
+  /// Makes the context current on the calling thread and sends that thread's GL calls to it.
+  /// Throws std::runtime_error on failure.
   virtual void MakeCurrent() = 0;
-  /// The back end.
+  /// The back end (never kAuto).
   virtual ContextBackend backend() const = 0;
   /// GL_RENDERER and GL_VERSION, for logs (e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 ...").
   virtual std::string Description() const = 0;
@@ -32,8 +46,10 @@ class OffscreenContext {
   OffscreenContext() = default;
 };
 
-/// Creates a context with the given back end. Throws std::runtime_error with the reason if the
-/// back end is not available or gives no core profile of at least OpenGL 3.3.
+/// Creates a context with the given back end, current on the calling thread. Throws
+/// std::runtime_error with the reason, and the Debian packages that provide it, if the back end
+/// is not built in, not available at run time, or gives no core profile of at least OpenGL 3.3
+/// (kAuto: the reasons of every back end tried).
 std::unique_ptr<OffscreenContext> CreateOffscreenContext(
     ContextBackend backend = ContextBackend::kOsmesa);
 

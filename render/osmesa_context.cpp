@@ -1,4 +1,5 @@
-// The only file that sees OSMesa; the drawing code includes <GL/glcorearb.h> instead.
+// The only file that sees OSMesa. GL calls go through the entry points OSMesa itself hands out
+// (OSMesaGetProcAddress), so they reach OSMesa's llvmpipe even with libEGL in the process.
 #include "render/detail/osmesa_context.hpp"
 
 #include <GL/osmesa.h>
@@ -6,16 +7,14 @@
 #include <stdexcept>
 #include <string>
 
-namespace totalsim::render {
-namespace detail {
+namespace totalsim::render::detail {
 namespace {
 
 /// The dummy default framebuffer (px): OSMesa wants one, the renderer never draws into it.
 constexpr int kDummySize = 4;
 
-std::string GlString(GLenum name) {
-  const GLubyte* s = glGetString(name);
-  return s == nullptr ? std::string("?") : std::string(reinterpret_cast<const char*>(s));
+void* OsmesaProc(const char* name) {
+  return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
 }
 
 }  // namespace
@@ -40,50 +39,44 @@ OsmesaContext::OsmesaContext() : buffer_(kDummySize * kDummySize * 4, 0) {
   if (ctx == nullptr) {
     throw std::runtime_error(
         "render: OSMesaCreateContextAttribs failed to create an OpenGL 3.3 core context "
-        "(is libosmesa6 installed, and is libGL not linked as well?)");
+        "(is the Debian package libosmesa6 installed?)");
   }
   context_ = ctx;
   try {
-    MakeCurrent();
+    if (!OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
+      throw std::runtime_error("render: OSMesaMakeCurrent failed");
+    }
+    gl_ = std::make_unique<GlEntryPoints>(OsmesaProc, "OSMesa");
+    gl_->Bind();
+    description_ = gl_->Description();
   } catch (...) {
+    UnbindGl();
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(ctx);
     throw;
   }
-  description_ = GlString(GL_RENDERER) + ", OpenGL " + GlString(GL_VERSION);
 }
 
 OsmesaContext::~OsmesaContext() {
   auto* ctx = static_cast<OSMesaContext>(context_);
-  if (OSMesaGetCurrentContext() != ctx) {
-    OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize);
+  // Not MakeCurrent(): a destructor must not throw. Without the context current, skip the finish.
+  if (OSMesaGetCurrentContext() == ctx ||
+      OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
+    gl_->Bind();
+    gl_->Finish();
   }
-  glFinish();
+  UnbindGl();
   OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
   OSMesaDestroyContext(ctx);
 }
 
 void OsmesaContext::MakeCurrent() {
   auto* ctx = static_cast<OSMesaContext>(context_);
-  if (OSMesaGetCurrentContext() == ctx) return;
-  if (!OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
+  if (OSMesaGetCurrentContext() != ctx &&
+      !OSMesaMakeCurrent(ctx, buffer_.data(), GL_UNSIGNED_BYTE, kDummySize, kDummySize)) {
     throw std::runtime_error("render: OSMesaMakeCurrent failed");
   }
-  if (glGetString(GL_VERSION) == nullptr) {
-    throw std::runtime_error(
-        "render: OSMesa context has no GL_VERSION (GL calls are going to another library: "
-        "do not link libGL together with libOSMesa)");
-  }
+  gl_->Bind();
 }
 
-}  // namespace detail
-
-std::unique_ptr<OffscreenContext> CreateOffscreenContext(ContextBackend backend) {
-  switch (backend) {
-    case ContextBackend::kOsmesa:
-      return std::make_unique<detail::OsmesaContext>();
-  }
-  throw std::runtime_error("render: unknown ContextBackend " +
-                           std::to_string(static_cast<int>(backend)));
-}
-
-}  // namespace totalsim::render
+}  // namespace totalsim::render::detail

@@ -1,6 +1,10 @@
 // Google Benchmark: one 1280x960 snapshot of the square-loop frame, render and PNG.
 //   build/release/bench/render/render_bench --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true
+// The back ends side by side, interleaved so that machine drift hits both alike:
+//   build/release/bench/render/render_bench --benchmark_filter=BM_SnapshotToPng
+//       --benchmark_repetitions=10 --benchmark_enable_random_interleaving=true
+//       --benchmark_report_aggregates_only=true
 // "Time" is wall-clock; "CPU" is the CPU time of the whole process (llvmpipe's rasterizer
 // threads included), which does not depend on what else the machine is running.
 #include <benchmark/benchmark.h>
@@ -28,8 +32,10 @@ std::string TempPng() {
   return "/tmp/totalsim_render_bench_" + std::to_string(::getpid()) + ".png";
 }
 
+/// Arguments: view (0 top, 1 perspective), back end (static_cast of render::ContextBackend).
 void BM_SnapshotToPng(benchmark::State& state) {
-  render::Renderer renderer;
+  const auto backend = static_cast<render::ContextBackend>(state.range(1));
+  render::Renderer renderer(render::CreateOffscreenContext(backend));
   const auto scene = render::SquareLoopScene();
   const auto frame = render::SquareLoopFrame();
   const auto options = Options(static_cast<render::View>(state.range(0)));
@@ -40,11 +46,13 @@ void BM_SnapshotToPng(benchmark::State& state) {
     render::WritePng(path, image);
   }
   std::remove(path.c_str());
-  state.SetLabel(state.range(0) == 0 ? "top" : "perspective");
+  state.SetLabel(std::string(state.range(0) == 0 ? "top" : "perspective") + " " +
+                 render::ToString(backend));
 }
 BENCHMARK(BM_SnapshotToPng)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1},
+                   {static_cast<int>(render::ContextBackend::kOsmesa),
+                    static_cast<int>(render::ContextBackend::kEgl)}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

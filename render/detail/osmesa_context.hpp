@@ -2,9 +2,11 @@
 /// The OSMesa back end of OffscreenContext (internal: create it through
 /// CreateOffscreenContext).
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "render/detail/gl_entry_points.hpp"
 #include "render/offscreen_context.hpp"
 
 namespace totalsim::render::detail {
@@ -25,6 +27,7 @@ class OsmesaContext final : public OffscreenContext {
  private:
   void* context_ = nullptr;  // OSMesaContext, kept opaque so that osmesa.h stays in the .cpp
   std::vector<unsigned char> buffer_;
+  std::unique_ptr<GlEntryPoints> gl_;
   std::string description_;
 };
 

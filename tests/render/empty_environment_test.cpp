@@ -1,5 +1,6 @@
-// The renderer needs no display, no HOME and no other environment variable: this test runs a
-// rendering test of its own binary in a child process with an empty environment.
+// The renderer needs no display, no HOME and no other environment variable, with either back
+// end: this test runs a rendering test of its own binary in a child process with an empty
+// environment.
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,13 +22,20 @@ std::string ChildOutput(pid_t pid) {
   return "/tmp/totalsim_render_env_" + std::to_string(pid) + ".png";
 }
 
-// Run only in the child (disabled for the normal run): renders and writes a PNG.
+std::string ChildEglOutput(pid_t pid) { return ChildOutput(pid) + ".egl.png"; }
+
+// Run only in the child (disabled for the normal run): renders and writes a PNG with each back
+// end.
 TEST(EmptyEnvironmentChild, DISABLED_RenderAndWrite) {
   ASSERT_EQ(std::getenv("DISPLAY"), nullptr);
   ASSERT_EQ(std::getenv("HOME"), nullptr);
   ASSERT_EQ(std::getenv("PATH"), nullptr);
   RenderOptions options = test::SmallOptions();
   RenderSnapshot(test::KnownScene(), test::KnownFrame(), options, ChildOutput(::getpid()));
+  RendererConfig egl;
+  egl.backend = ContextBackend::kEgl;
+  RenderSnapshot(test::KnownScene(), test::KnownFrame(), options, ChildEglOutput(::getpid()),
+                 egl);
 }
 
 TEST(EmptyEnvironmentTest, RendersWithNoEnvironmentAtAll) {
@@ -56,7 +64,10 @@ TEST(EmptyEnvironmentTest, RendersWithNoEnvironmentAtAll) {
   Renderer renderer;
   const Image here = renderer.Render(test::KnownScene(), test::KnownFrame(), test::SmallOptions());
   EXPECT_EQ(ReadPng(out).rgba, here.rgba);
+  ASSERT_TRUE(std::filesystem::exists(ChildEglOutput(pid))) << ChildEglOutput(pid);
+  EXPECT_EQ(ReadPng(ChildEglOutput(pid)).rgba, here.rgba) << "EGL in an empty environment";
   std::filesystem::remove(out);
+  std::filesystem::remove(ChildEglOutput(pid));
 }
 
 }  // namespace

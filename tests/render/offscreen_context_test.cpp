@@ -1,9 +1,12 @@
-// Tests of render/offscreen_context.* and render/osmesa_context.cpp: contexts and renderers can
-// be created and destroyed many times, and several can be used in turn.
+// Tests of render/offscreen_context.*, render/osmesa_context.cpp and render/egl_context.cpp:
+// contexts and renderers can be created and destroyed many times, several can be used in turn,
+// and the two back ends draw the same pictures.
 #include "render/offscreen_context.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +64,98 @@ TEST(OffscreenContextTest, TwoRenderersInTurnGiveTheSamePictures) {
   const Image a2 = a.Render(test::KnownScene(), test::KnownFrame(), options);
   EXPECT_EQ(a1.rgba, b1.rgba);
   EXPECT_EQ(a1.rgba, a2.rgba);
+}
+
+TEST(OffscreenContextTest, BackendNamesRoundTrip) {
+  for (const ContextBackend b : {ContextBackend::kAuto, ContextBackend::kOsmesa, ContextBackend::kEgl}) {
+    EXPECT_EQ(ParseContextBackend(ToString(b)), b);
+  }
+  EXPECT_EQ(ParseContextBackend("OSMesa"), std::nullopt);
+  EXPECT_EQ(ParseContextBackend(""), std::nullopt);
+}
+
+TEST(OffscreenContextTest, AutoTakesOsmesaFirst) {
+  ASSERT_TRUE(ContextBackendBuilt(ContextBackend::kOsmesa));
+  EXPECT_EQ(CreateOffscreenContext(ContextBackend::kAuto)->backend(), ContextBackend::kOsmesa);
+}
+
+/// Both back ends are built here (the set-up script installs both libraries); a build with one
+/// of them only is checked by configuring with -DTOTALSIM_WITH_EGL=OFF or -DTOTALSIM_WITH_OSMESA=OFF.
+class EglContextTest : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(ContextBackendBuilt(ContextBackend::kEgl)); }
+};
+
+TEST_F(EglContextTest, GivesACoreProfileContext) {
+  const std::unique_ptr<OffscreenContext> context = CreateOffscreenContext(ContextBackend::kEgl);
+  EXPECT_EQ(context->backend(), ContextBackend::kEgl);
+  EXPECT_NE(context->Description().find("Core Profile"), std::string::npos)
+      << context->Description();
+}
+
+TEST_F(EglContextTest, CreateAndDestroyTwentyTimesBesideOsmesa) {
+  const std::unique_ptr<OffscreenContext> osmesa = CreateOffscreenContext(ContextBackend::kOsmesa);
+  for (int i = 0; i < 20; ++i) {
+    std::unique_ptr<OffscreenContext> egl = CreateOffscreenContext(ContextBackend::kEgl);
+    egl->MakeCurrent();
+    osmesa->MakeCurrent();
+    egl->MakeCurrent();
+  }
+  osmesa->MakeCurrent();
+}
+
+TEST_F(EglContextTest, RepeatedDrawsAreByteIdentical) {
+  Renderer renderer(CreateOffscreenContext(ContextBackend::kEgl));
+  const RenderOptions options = test::SmallOptions();
+  const Image first = renderer.Render(test::KnownScene(), test::KnownFrame(), options);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(renderer.Render(test::KnownScene(), test::KnownFrame(), options).rgba, first.rgba)
+        << "draw " << i;
+  }
+}
+
+/// Largest difference of one channel between two pictures of the same size, and how many
+/// pixels differ at all.
+struct PictureDifference {
+  int max_channel = 0;
+  long pixels = 0;
+};
+
+PictureDifference Compare(const Image& a, const Image& b) {
+  PictureDifference d;
+  for (std::size_t i = 0; i + 3 < a.rgba.size(); i += 4) {
+    int worst = 0;
+    for (std::size_t c = 0; c < 4; ++c) worst = std::max(worst, std::abs(a.rgba[i + c] - b.rgba[i + c]));
+    d.max_channel = std::max(d.max_channel, worst);
+    d.pixels += worst > 0 ? 1 : 0;
+  }
+  return d;
+}
+
+// Both back ends run the same llvmpipe from the same Mesa, with the same shaders, framebuffers
+// and sample counts, so the pictures are expected to be identical. The tolerance allows a GPU's
+// EGL device (a different rasterizer) to differ on anti-aliased edges only: at most one channel
+// step of 64 on at most 2 % of the pixels (edges of lines and glyphs), never on flat interiors,
+// which test::kColourTol bounds in the renderer's own tests. Measured here: see the note in
+// the README (render back ends).
+TEST_F(EglContextTest, DrawsWhatOsmesaDraws) {
+  for (const View view : {View::kTop, View::kPerspective}) {
+    const RenderOptions options = test::SmallOptions(view);
+    Renderer osmesa(CreateOffscreenContext(ContextBackend::kOsmesa));
+    Renderer egl(CreateOffscreenContext(ContextBackend::kEgl));
+    const Image a = osmesa.Render(test::KnownScene(), test::KnownFrame(), options);
+    const Image b = egl.Render(test::KnownScene(), test::KnownFrame(), options);
+    ASSERT_EQ(a.width, b.width);
+    ASSERT_EQ(a.height, b.height);
+    const PictureDifference d = Compare(a, b);
+    const long total = static_cast<long>(a.width) * a.height;
+    EXPECT_LE(d.max_channel, 64) << "view " << static_cast<int>(view);
+    EXPECT_LE(d.pixels, total / 50) << "view " << static_cast<int>(view);
+    if (egl.context().Description() == osmesa.context().Description()) {
+      // The same driver behind both: nothing may differ.
+      EXPECT_EQ(d.pixels, 0) << egl.context().Description();
+    }
+  }
 }
 
 }  // namespace

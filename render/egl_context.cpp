@@ -1,0 +1,172 @@
+// The only file that sees EGL. GL calls go through eglGetProcAddress's entry points (with
+// Mesa's EGL 1.5 it hands out core functions too), so no libGL or libOpenGL is linked.
+#include "render/detail/egl_context.hpp"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace totalsim::render::detail {
+namespace {
+
+constexpr const char* kPackages = "install the Debian packages libegl-mesa0 and libegl1";
+
+std::string ErrorText(const char* what) {
+  char code[16];
+  std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(eglGetError()));
+  return std::string("render: EGL: ") + what + " failed (EGL error " + code + "; " + kPackages +
+         ")";
+}
+
+bool HasExtension(const char* list, const char* name) {
+  if (list == nullptr) return false;
+  const std::size_t n = std::strlen(name);
+  for (const char* p = std::strstr(list, name); p != nullptr; p = std::strstr(p + 1, name)) {
+    if ((p == list || p[-1] == ' ') && (p[n] == '\0' || p[n] == ' ')) return true;
+  }
+  return false;
+}
+
+void* EglProc(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
+
+/// EGL displays are per-process singletons that eglTerminate ends for every context on them:
+/// the last context to go terminates its display.
+std::mutex display_mutex;
+std::vector<std::pair<EGLDisplay, int>> display_users;
+
+void AddDisplayUser(EGLDisplay display) {
+  const std::lock_guard<std::mutex> lock(display_mutex);
+  for (auto& [d, n] : display_users) {
+    if (d == display) {
+      ++n;
+      return;
+    }
+  }
+  display_users.emplace_back(display, 1);
+}
+
+void RemoveDisplayUser(EGLDisplay display) {
+  const std::lock_guard<std::mutex> lock(display_mutex);
+  for (auto it = display_users.begin(); it != display_users.end(); ++it) {
+    if (it->first == display && --it->second == 0) {
+      eglTerminate(display);
+      display_users.erase(it);
+      return;
+    }
+  }
+}
+
+/// A hardware device of the EGL device platform (not Mesa's software device), if any.
+EGLDisplay HardwareDeviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display) {
+  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (!HasExtension(client, "EGL_EXT_platform_device")) return EGL_NO_DISPLAY;
+  const auto query_devices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  const auto query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
+  if (query_devices == nullptr || query_device_string == nullptr) return EGL_NO_DISPLAY;
+  EGLDeviceEXT devices[16];
+  EGLint count = 0;
+  if (!query_devices(16, devices, &count)) return EGL_NO_DISPLAY;
+  for (EGLint i = 0; i < count; ++i) {
+    const char* extensions = query_device_string(devices[i], EGL_EXTENSIONS);
+    if (HasExtension(extensions, "EGL_MESA_device_software")) continue;
+    const EGLDisplay display = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+    if (display != EGL_NO_DISPLAY && eglInitialize(display, nullptr, nullptr)) return display;
+  }
+  return EGL_NO_DISPLAY;
+}
+
+}  // namespace
+
+EglContext::EglContext() {
+  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  const auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (client == nullptr || get_platform_display == nullptr) {
+    throw std::runtime_error(std::string("render: EGL has no platform displays (no EGL vendor "
+                                         "library found?); ") +
+                             kPackages);
+  }
+  EGLDisplay display = HardwareDeviceDisplay(get_platform_display);
+  if (display == EGL_NO_DISPLAY) {
+    if (!HasExtension(client, "EGL_MESA_platform_surfaceless")) {
+      throw std::runtime_error(std::string("render: EGL offers neither a hardware device nor "
+                                           "Mesa's surfaceless platform; ") +
+                               kPackages);
+    }
+    display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (display == EGL_NO_DISPLAY) throw std::runtime_error(ErrorText("eglGetPlatformDisplay"));
+    if (!eglInitialize(display, nullptr, nullptr)) {
+      throw std::runtime_error(ErrorText("eglInitialize (surfaceless)"));
+    }
+  }
+  AddDisplayUser(display);
+  display_ = display;
+  try {
+    if (!HasExtension(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_no_config_context") &&
+        !HasExtension(eglQueryString(display, EGL_EXTENSIONS), "EGL_MESA_configless_context")) {
+      throw std::runtime_error("render: EGL: the display cannot make a context without a config");
+    }
+    if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error(ErrorText("eglBindAPI(OpenGL)"));
+    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                              3,
+                              EGL_CONTEXT_MINOR_VERSION,
+                              3,
+                              EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                              EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                              EGL_NONE};
+    const EGLContext context =
+        eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
+    if (context == EGL_NO_CONTEXT) {
+      throw std::runtime_error(ErrorText("eglCreateContext (OpenGL 3.3 core)"));
+    }
+    context_ = context;
+    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+      throw std::runtime_error(ErrorText("eglMakeCurrent"));
+    }
+    gl_ = std::make_unique<GlEntryPoints>(EglProc, "EGL");
+    gl_->Bind();
+    description_ = gl_->Description();
+  } catch (...) {
+    UnbindGl();
+    if (context_ != nullptr) {
+      eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+      eglDestroyContext(display, static_cast<EGLContext>(context_));
+    }
+    RemoveDisplayUser(display);
+    throw;
+  }
+}
+
+EglContext::~EglContext() {
+  const auto display = static_cast<EGLDisplay>(display_);
+  const auto context = static_cast<EGLContext>(context_);
+  if (eglGetCurrentContext() == context ||
+      eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+    gl_->Bind();
+    gl_->Finish();
+  }
+  UnbindGl();
+  eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  eglDestroyContext(display, context);
+  RemoveDisplayUser(display);
+}
+
+void EglContext::MakeCurrent() {
+  const auto context = static_cast<EGLContext>(context_);
+  if (eglGetCurrentContext() != context &&
+      !eglMakeCurrent(static_cast<EGLDisplay>(display_), EGL_NO_SURFACE, EGL_NO_SURFACE,
+                      context)) {
+    throw std::runtime_error(ErrorText("eglMakeCurrent"));
+  }
+  gl_->Bind();
+}
+
+}  // namespace totalsim::render::detail
