@@ -7,10 +7,8 @@
 
 #include <cstdio>
 #include <cstring>
-#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 namespace totalsim::render::detail {
 namespace {
@@ -35,32 +33,9 @@ bool HasExtension(const char* list, const char* name) {
 
 void* EglProc(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
 
-/// EGL displays are per-process singletons that eglTerminate ends for every context on them:
-/// the last context to go terminates its display.
-std::mutex display_mutex;
-std::vector<std::pair<EGLDisplay, int>> display_users;
-
-void AddDisplayUser(EGLDisplay display) {
-  const std::lock_guard<std::mutex> lock(display_mutex);
-  for (auto& [d, n] : display_users) {
-    if (d == display) {
-      ++n;
-      return;
-    }
-  }
-  display_users.emplace_back(display, 1);
-}
-
-void RemoveDisplayUser(EGLDisplay display) {
-  const std::lock_guard<std::mutex> lock(display_mutex);
-  for (auto it = display_users.begin(); it != display_users.end(); ++it) {
-    if (it->first == display && --it->second == 0) {
-      eglTerminate(display);
-      display_users.erase(it);
-      return;
-    }
-  }
-}
+// Displays are never terminated: EGL displays are per-process singletons that eglTerminate would
+// end for every context on them, and terminating unloads Mesa's driver, which leaks a little at
+// that. eglInitialize of a display already initialized just succeeds, so every context reuses it.
 
 /// A hardware device of the EGL device platform (not Mesa's software device), if any.
 EGLDisplay HardwareDeviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display) {
@@ -107,7 +82,6 @@ EglContext::EglContext() {
       throw std::runtime_error(ErrorText("eglInitialize (surfaceless)"));
     }
   }
-  AddDisplayUser(display);
   display_ = display;
   try {
     if (!HasExtension(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_no_config_context") &&
@@ -140,7 +114,6 @@ EglContext::EglContext() {
       eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display, static_cast<EGLContext>(context_));
     }
-    RemoveDisplayUser(display);
     throw;
   }
 }
@@ -156,7 +129,6 @@ EglContext::~EglContext() {
   UnbindGl();
   eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display, context);
-  RemoveDisplayUser(display);
 }
 
 void EglContext::MakeCurrent() {
