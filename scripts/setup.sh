@@ -5,11 +5,12 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libbullet-dev libosmesa6-dev
+  libeigen3-dev libbullet-dev libosmesa6-dev libegl-dev libegl-mesa0 libgbm-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libfreetype-dev fonts-dejavu-core
-  gnuplot-nox parallel
+  gnuplot-nox parallel ffmpeg
+  slurm-wlm munge
   clang-14 libclang-rt-14-dev llvm-14
 )
 
@@ -29,5 +30,17 @@ sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# munge and slurm-wlm would start system daemons on install; the tests start their own, in a
+# temporary directory. Where no policy-rc.d says so already, forbid starting services meanwhile.
+policy=/usr/sbin/policy-rc.d
+made_policy=0
+if [ ! -e "$policy" ]; then
+  printf '#!/bin/sh\nexit 101\n' | "${sudo_cmd[@]}" tee "$policy" >/dev/null
+  "${sudo_cmd[@]}" chmod 755 "$policy"
+  made_policy=1
+fi
+status=0
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null || status=$?
+if [ "$made_policy" -eq 1 ]; then "${sudo_cmd[@]}" rm -f "$policy"; fi
+[ "$status" -eq 0 ] || exit "$status"
 echo "setup: done"

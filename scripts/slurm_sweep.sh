@@ -7,10 +7,12 @@
 #
 #   sbatch --array=1-16 scripts/slurm_sweep.sh            # 16 shards
 #   sbatch --dependency=afterok:JOBID scripts/slurm_sweep.sh merge
+#   SHARDS=16 sbatch --array=7 scripts/slurm_sweep.sh     # resubmit shard 7 of 16: it resumes
 #
-# Environment (all optional): TOTALSIM (the binary), SCENARIO, SWEEP_DIR, SEEDS.
+# Environment (all optional): TOTALSIM (the binary), SCENARIO, SWEEP_DIR, SEEDS, and SHARDS (the
+# number of shards; default: the size of the array, which is only right for the whole array).
 #SBATCH --job-name=totalsim-sweep
-#SBATCH --cpus-per-task=4
+#SBATCH --cpus-per-task=2
 #SBATCH --mem-per-cpu=512M
 #SBATCH --time=01:00:00
 #SBATCH --output=sweep-%A_%a.log
@@ -27,6 +29,7 @@ fi
 
 : "${SLURM_ARRAY_TASK_ID:?submit as a job array: sbatch --array=1-N $0}"
 : "${SLURM_ARRAY_TASK_COUNT:?submit as a job array: sbatch --array=1-N $0}"
+SHARDS=${SHARDS:-$SLURM_ARRAY_TASK_COUNT}
 
 # A requeued or resubmitted task resumes: the runs it already finished are skipped.
 exec "$TOTALSIM" sweep "$SCENARIO" \
@@ -35,5 +38,5 @@ exec "$TOTALSIM" sweep "$SCENARIO" \
   --seeds "$SEEDS" \
   --out "$SWEEP_DIR" \
   --jobs "${SLURM_CPUS_PER_TASK:-1}" \
-  --shard "${SLURM_ARRAY_TASK_ID}/${SLURM_ARRAY_TASK_COUNT}" \
+  --shard "${SLURM_ARRAY_TASK_ID}/${SHARDS}" \
   --quiet

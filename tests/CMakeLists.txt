@@ -42,6 +42,16 @@ foreach(component localization sim robot sensor scenarios render apps)
   endif()
 endforeach()
 
+# The README's Slurm recipe on a one-node Slurm started by the test (release tree only: it runs
+# the CLI as a user would). Skips with the reason where Slurm cannot start; under CI it must run.
+if(NOT TOTALSIM_SANITIZE)
+  add_test(NAME slurm.sweep_recipe
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:totalsim>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm.sweep_recipe PROPERTIES LABELS "slurm;cli" SKIP_RETURN_CODE 77
+                       TIMEOUT 240 RUN_SERIAL FALSE)
+endif()
+
 # Determinism across builds: the same scenario and seed through another build's totalsim (the
 # asan preset points at the release build) must give byte-identical trajectories.
 set(TOTALSIM_REFERENCE_CLI "" CACHE FILEPATH
