@@ -101,7 +101,9 @@ void LocalizerParams::Validate() const {
   }
   RequireInRange("max_inv_abs_d", max_inv_abs_d, 0.0, 1e12, /*lo_open=*/true);
   RequireInRange("innovation_gate_chi2", innovation_gate_chi2, 0.0, 1e6, /*lo_open=*/true);
-  RequireInRange("bearing_noise_std", bearing_noise_std, 0.0, 0.5);
+  // Up to pi: every sensor setting derives a smaller one (45 deg of noise, 1 encoder tick and
+  // 8 rays per revolution give 1.99 rad), and a wider spread says nothing about a bearing.
+  RequireInRange("bearing_noise_std", bearing_noise_std, 0.0, kPi);
   RequireInRange("bearing_reuse_inflation", bearing_reuse_inflation, 1.0, 100.0);
   RequireInRange("fix_position_std_floor", fix_position_std_floor, 0.0, 1.0, /*lo_open=*/true);
   RequireInRange("fix_heading_std_floor", fix_heading_std_floor, 0.0, 1.0, /*lo_open=*/true);

@@ -79,7 +79,7 @@ struct LocalizerParams {
   /// with 3 degrees of freedom; 16.27 is the 99.9 % quantile. (0, 1e6].
   double innovation_gate_chi2 = 16.27;
   /// Bearing noise standard deviation the filter assumes (rad): the sensor's angle noise std
-  /// combined with its encoder quantization, sqrt(angle_noise_std^2 + step^2 / 12). [0, 0.5].
+  /// combined with its encoder quantization, sqrt(angle_noise_std^2 + step^2 / 12). [0, pi].
   double bearing_noise_std = 1.745e-3;
   /// Factor on the bearing variance in the fix covariance (>= 1). Each new bearing makes one
   /// fix out of three bearings, so each bearing enters about three consecutive fixes; the EKF

@@ -19,6 +19,13 @@ enum class RenderView {
   kBoth,         ///< one of each (files snapshot_T_top.png and snapshot_T_perspective.png)
 };
 
+/// Which off-screen OpenGL back end draws the pictures (render::ContextBackend, by name).
+enum class RenderBackend {
+  kAuto,    ///< the first that works: OSMesa, then EGL
+  kOsmesa,  ///< Mesa's off-screen library
+  kEgl,     ///< EGL without a surface: a GPU's EGL device, else Mesa's surfaceless platform
+};
+
 /// Optional parts of the picture; YAML `overlays:` lists the ones to draw (all by default).
 struct RenderOverlays {
   bool grid = true;            ///< 1 m / 0.1 m floor grid
@@ -49,6 +56,7 @@ struct RenderConfig {
   int height = 960;  ///< picture height (px); [16, 8192]
   RenderView view = RenderView::kTop;
   RenderOverlays overlays;
+  RenderBackend backend = RenderBackend::kAuto;
 
   /// Checks every field; the error names it, e.g. "width: 0 is out of range [16, 8192]".
   void Validate() const {
@@ -71,6 +79,19 @@ inline const char* RenderViewName(RenderView view) {
       return "perspective";
     case RenderView::kBoth:
       return "both";
+  }
+  return "?";
+}
+
+/// Names of RenderBackend as written in YAML and on the command line.
+inline const char* RenderBackendName(RenderBackend backend) {
+  switch (backend) {
+    case RenderBackend::kAuto:
+      return "auto";
+    case RenderBackend::kOsmesa:
+      return "osmesa";
+    case RenderBackend::kEgl:
+      return "egl";
   }
   return "?";
 }

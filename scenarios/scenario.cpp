@@ -7,6 +7,7 @@
 #include <string>
 
 #include "localization/validation.hpp"
+#include "scenarios/feasibility.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -124,9 +125,9 @@ void ValidateSensing(const Scenario& s) {
     }
   }
   if (s.localization_bearing_noise_std) {
-    // Checked in the unit of the key; the localizer's own bound is 0.5 rad.
+    // Checked in the unit of the key; the localizer's own bound is pi rad.
     RequireInRange("localization.bearing_noise_std_deg",
-                   RadToDeg(*s.localization_bearing_noise_std), 0.0, RadToDeg(0.5));
+                   RadToDeg(*s.localization_bearing_noise_std), 0.0, 180.0);
   }
   Nested("localization", [&] { s.localization.Validate(); });
   // The localizer interpolates odometry back to the oldest bearing of a triplet.
@@ -150,8 +151,8 @@ void ValidateSensing(const Scenario& s) {
     }
   }
   if (s.kidnap) {
-    RequireInRange("kidnap.t_s", s.kidnap->t_s, 0.0, s.duration_s, /*lo_open=*/true,
-                   /*hi_open=*/true);
+    // At or after the end: FitToDuration drops it (a shortened run still works).
+    RequireInRange("kidnap.t_s", s.kidnap->t_s, 0.0, 1e6, /*lo_open=*/true);
     RequireFinite("kidnap.theta_deg", s.kidnap->to_W.theta);
     RequireHeadingDeg("kidnap.theta_deg", s.kidnap->to_W.theta);
     RequireInsideArena("kidnap", s.kidnap->to_W.p, s.arena);
@@ -171,8 +172,46 @@ void ExpectConfig::Validate() const {
   RequirePositive("final_heading_error_deg", final_heading_error_deg);
   RequirePositive("fix_position_rmse_m", fix_position_rmse_m);
   RequirePositive("fix_heading_rmse_deg", fix_heading_rmse_deg);
-  RequirePositive("min_fixes_accepted", min_fixes_accepted);
+  if (min_fixes_accepted) {  // 0 disables the check
+    RequireInRange("min_fixes_accepted", *min_fixes_accepted, 0.0, kInf, /*lo_open=*/false,
+                   /*hi_open=*/true);
+  }
   RequirePositive("kidnap_recovery_s", kidnap_recovery_s);
+}
+
+void PlaceConfig::Validate() const {
+  RequireInRange("objective_percentile", objective_percentile, 1.0, 100.0);
+  if (static_cast<int>(uncovered) > static_cast<int>(Uncovered::kConstraint)) {
+    throw ValidationError("uncovered", "uncovered: is not one of penalty, constraint");
+  }
+  RequireInRange("uncovered_penalty_m", uncovered_penalty_m, 0.0, 100.0);
+  RequireInRange("max_uncovered_fraction", max_uncovered_fraction, 0.0, 1.0);
+  RequireInRange("heading_weight_m_per_rad", heading_weight_m_per_rad, 0.0, 100.0);
+  RequireInRange("min_separation_m", min_separation_m, 0.0, 1000.0);
+  if (static_cast<int>(region) > static_cast<int>(Region::kCircle)) {
+    throw ValidationError("region", "region: is not one of walls, circle");
+  }
+  RequireInRange("circle_x_m", circle_x_m, -kMaxCoordinate, kMaxCoordinate);
+  RequireInRange("circle_y_m", circle_y_m, -kMaxCoordinate, kMaxCoordinate);
+  RequireInRange("circle_radius_m", circle_radius_m, 0.0, kMaxCoordinate, /*lo_open=*/true);
+  if (beacon_count) {
+    RequireInRange("beacon_count", *beacon_count, 3.0, static_cast<double>(kMaxBeacons));
+  }
+  RequireInRange("grid_step_m", grid_step_m, 0.01, 10.0);
+  for (std::size_t i = 0; i < workspace.size(); ++i) {
+    const std::string field = "workspace[" + std::to_string(i) + "]";
+    if (workspace[i].size() < 3) {
+      throw ValidationError(field, field + ": " + std::to_string(workspace[i].size()) +
+                                       " vertices, a polygon needs at least 3");
+    }
+    for (std::size_t k = 0; k < workspace[i].size(); ++k) {
+      RequireNearOrigin(field + "[" + std::to_string(k) + "]", workspace[i][k]);
+    }
+  }
+  RequireInRange("starts", starts, 1.0, 1e5);
+  RequireInRange("local_starts", local_starts, 1.0, 64.0);
+  RequireInRange("max_evals", max_evals, 1.0, 1e7);
+  RequireInRange("max_time_s", max_time_s, 0.0, 1e6, /*lo_open=*/true);
 }
 
 void OutputConfig::Validate() const {
@@ -197,11 +236,6 @@ void Scenario::Validate() const {
   }
   RequireInRange("duration_s", duration_s, 0.0, 1e6, /*lo_open=*/true);
   Nested("physics", [&] { physics.Validate(); });
-  if (duration_s < physics.step_s) {
-    throw ValidationError("duration_s", "duration_s: " + detail::FormatValue(duration_s) +
-                                            " is shorter than one physics step (" +
-                                            detail::FormatValue(physics.step_s) + " s)");
-  }
   if (duration_s / physics.step_s > kMaxSteps) {
     throw ValidationError("duration_s",
                           "duration_s: " + detail::FormatValue(duration_s) + " is out of range (0, " +
@@ -257,6 +291,28 @@ void Scenario::Validate() const {
 
   Nested("expect", [&] { expect.Validate(); });
   Nested("output", [&] { output.Validate(); });
+  Nested("place", [&] { place.Validate(); });
+  {
+    // The workspace grid of `totalsim place`: the arena, or the polygons' bounds.
+    Eigen::Vector2d lo = -0.5 * arena.size_m, hi = 0.5 * arena.size_m;
+    if (!place.workspace.empty()) {
+      lo = hi = place.workspace[0][0];
+      for (const auto& polygon : place.workspace) {
+        for (const Eigen::Vector2d& v : polygon) {
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+      }
+    }
+    const Eigen::Vector2d cells = (hi - lo) / place.grid_step_m + Eigen::Vector2d::Ones();
+    if (cells.x() * cells.y() > kMaxPlacePoints) {
+      throw ValidationError("place.grid_step_m",
+                            "place.grid_step_m: " + detail::FormatValue(place.grid_step_m) +
+                                " gives about " + detail::FormatValue(cells.x() * cells.y()) +
+                                " workspace points, at most " +
+                                detail::FormatValue(kMaxPlacePoints) + " are allowed");
+    }
+  }
   ValidateSensing(*this);
   Nested("render", [&] { render.Validate(); });
   if (static_cast<double>(render.snapshots_s.size()) > kMaxSnapshots) {
@@ -267,14 +323,6 @@ void Scenario::Validate() const {
   }
   RequirePictureCount("render.every_s", render.every_s, duration_s, kMaxSnapshots);
   RequirePictureCount("render.frames.every_s", render.frames_every_s, duration_s, kMaxFrames);
-  for (std::size_t i = 0; i < render.snapshots_s.size(); ++i) {
-    if (render.snapshots_s[i] > duration_s) {
-      const std::string field = "render.snapshots[" + std::to_string(i) + "]";
-      throw ValidationError(field, field + ": " + detail::FormatValue(render.snapshots_s[i]) +
-                                       " is after the end of the run (duration_s " +
-                                       detail::FormatValue(duration_s) + ")");
-    }
-  }
   const double physics_hz = 1.0 / physics.step_s;
   if (output.sample_hz > physics_hz * (1.0 + 1e-12)) {
     throw ValidationError("output.sample_hz",
@@ -282,6 +330,56 @@ void Scenario::Validate() const {
                               " is out of range (0, " + detail::FormatValue(physics_hz) +
                               "] (at most the physics rate 1/physics.step_s)");
   }
+  ValidateFeasibility(*this);
+}
+
+std::vector<ScenarioNote> FitToDuration(Scenario& s) {
+  std::vector<ScenarioNote> notes;
+  if (s.duration_s < s.physics.step_s) {
+    notes.push_back({"duration_s",
+                     "duration_s: " + detail::FormatValue(s.duration_s) +
+                         " is shorter than one physics step (physics.step_s " +
+                         detail::FormatValue(s.physics.step_s) + "); the run is one step",
+                     false});
+    s.duration_s = s.physics.step_s;
+  }
+  const std::string end = " (duration_s " + detail::FormatValue(s.duration_s) + ")";
+  RenderConfig& r = s.render;
+  std::vector<double> kept;
+  for (std::size_t i = 0; i < r.snapshots_s.size(); ++i) {
+    if (r.snapshots_s[i] <= s.duration_s) {
+      kept.push_back(r.snapshots_s[i]);
+      continue;
+    }
+    const std::string field = "render.snapshots[" + std::to_string(i) + "]";
+    notes.push_back({field,
+                     field + ": " + detail::FormatValue(r.snapshots_s[i]) +
+                         " s is after the end of the run" + end + "; dropped",
+                     true});
+  }
+  r.snapshots_s = std::move(kept);
+  if (r.every_s > s.duration_s) {
+    notes.push_back({"render.every_s",
+                     "render.every_s: " + detail::FormatValue(r.every_s) +
+                         " s is longer than the run" + end + ", no snapshot falls in it; dropped",
+                     true});
+    r.every_s = 0.0;
+  }
+  if (s.kidnap && s.kidnap->t_s >= s.duration_s) {
+    notes.push_back({"kidnap.t_s",
+                     "kidnap.t_s: " + detail::FormatValue(s.kidnap->t_s) +
+                         " s is at or after the end of the run" + end + "; the kidnap is dropped",
+                     false});
+    if (s.expect.kidnap_recovery_s) {
+      notes.push_back({"expect.kidnap_recovery_s",
+                       "expect.kidnap_recovery_s: dropped with the kidnap (kidnap.t_s " +
+                           detail::FormatValue(s.kidnap->t_s) + " s, after the end)",
+                       false});
+      s.expect.kidnap_recovery_s.reset();
+    }
+    s.kidnap.reset();
+  }
+  return notes;
 }
 
 }  // namespace totalsim::scenarios
@@ -452,6 +550,7 @@ std::string ScenarioFingerprint(const Scenario& s) {
   w.Add("render.width", static_cast<long long>(g.width));
   w.Add("render.height", static_cast<long long>(g.height));
   w.Enum("render.view", g.view);
+  w.Enum("render.backend", g.backend);
   const RenderOverlays& o = g.overlays;
   for (const auto& [name, flag] :
        {std::pair<const char*, bool>{"grid", o.grid}, {"legend", o.legend},
@@ -460,6 +559,28 @@ std::string ScenarioFingerprint(const Scenario& s) {
         {"scale_bar", o.scale_bar}, {"axis_labels", o.axis_labels}}) {
     w.Flag(name, flag);
   }
+  const PlaceConfig& pl = s.place;
+  w.Add("place.objective_percentile", pl.objective_percentile);
+  w.Enum("place.uncovered", pl.uncovered);
+  w.Add("place.uncovered_penalty_m", pl.uncovered_penalty_m);
+  w.Add("place.max_uncovered_fraction", pl.max_uncovered_fraction);
+  w.Add("place.heading_weight_m_per_rad", pl.heading_weight_m_per_rad);
+  w.Add("place.min_separation_m", pl.min_separation_m);
+  w.Enum("place.region", pl.region);
+  w.Add("place.circle_x_m", pl.circle_x_m);
+  w.Add("place.circle_y_m", pl.circle_y_m);
+  w.Add("place.circle_radius_m", pl.circle_radius_m);
+  w.Add("place.beacon_count", pl.beacon_count ? static_cast<long long>(*pl.beacon_count) : -1LL);
+  w.Add("place.grid_step_m", pl.grid_step_m);
+  w.Add("place.workspace", static_cast<long long>(pl.workspace.size()));
+  for (const std::vector<Eigen::Vector2d>& polygon : pl.workspace) {
+    w.Add("polygon", static_cast<long long>(polygon.size()));
+    for (const Eigen::Vector2d& v : polygon) w.Add("v", v);
+  }
+  w.Add("place.starts", static_cast<long long>(pl.starts));
+  w.Add("place.local_starts", static_cast<long long>(pl.local_starts));
+  w.Add("place.max_evals", static_cast<long long>(pl.max_evals));
+  w.Add("place.max_time_s", pl.max_time_s);
   return std::move(w).str();
 }
 

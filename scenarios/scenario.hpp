@@ -49,7 +49,7 @@ struct ExpectConfig {
   std::optional<double> final_heading_error_deg;  ///< estimate vs truth at the end (deg); > 0
   std::optional<double> fix_position_rmse_m;      ///< raw ToTal fixes vs truth (m); > 0
   std::optional<double> fix_heading_rmse_deg;     ///< raw ToTal fixes vs truth (deg); > 0
-  std::optional<double> min_fixes_accepted;       ///< at least this many fixes fused; > 0
+  std::optional<double> min_fixes_accepted;       ///< at least this many fixes fused; >= 0 (0: off)
   std::optional<double> kidnap_recovery_s;        ///< time to recover from the kidnap (s); > 0
   void Validate() const;
 };
@@ -63,14 +63,63 @@ struct OutputConfig {
 /// A kidnapped robot (`kidnap:`): at t_s the true robot is moved to `to_W` at rest. The
 /// odometry is not told; the sensor restarts its scan (a pass under way is dropped).
 struct KidnapConfig {
-  double t_s = 0.0;  ///< when (s); (0, duration_s)
-  Pose2 to_W;        ///< where to, in W; inside the arena; heading in [-360, 360] deg
+  /// When (s); (0, 1e6]. At or after duration_s FitToDuration() drops the kidnap.
+  double t_s = 0.0;
+  /// Where to, in W; the robot's footprint there clear of walls, obstacles and beacons;
+  /// heading in [-360, 360] deg.
+  Pose2 to_W;
+};
+
+/// Most workspace grid points of `totalsim place` (place.grid_step_m over the arena or the
+/// place.workspace polygons' bounds): 1e7, about 1 s of one evaluation of a layout.
+inline constexpr double kMaxPlacePoints = 1e7;
+
+/// Beacon placement (`place:`): what `totalsim place` optimizes and within which bounds; a run
+/// ignores it. Units: m, rad inside (the file's percentile is in percent).
+struct PlaceConfig {
+  /// How points where fewer than three beacons are visible count.
+  enum class Uncovered : std::uint8_t {
+    kPenalty,     ///< objective += uncovered_penalty_m * uncovered fraction
+    kConstraint,  ///< a layout with more than max_uncovered_fraction uncovered is infeasible
+  };
+  /// Where the beacons may stand.
+  enum class Region : std::uint8_t {
+    kWalls,   ///< along the walls' inner faces, the beacon touching the face
+    kCircle,  ///< on the circle (circle_x_m, circle_y_m), circle_radius_m
+  };
+  /// Percentile of the predicted position std over the covered workspace points; [1, 100].
+  double objective_percentile = 95.0;
+  Uncovered uncovered = Uncovered::kPenalty;
+  double uncovered_penalty_m = 1.0;      ///< (m per unit fraction); [0, 100]
+  double max_uncovered_fraction = 0.0;   ///< constraint mode; [0, 1]
+  /// Weight of the same percentile of the predicted heading std (m/rad); [0, 100]. 0: off.
+  double heading_weight_m_per_rad = 0.0;
+  /// Least distance between two beacon axes (m); [0, 1000]. Beacons never overlap anyway.
+  double min_separation_m = 0.5;
+  Region region = Region::kWalls;
+  double circle_x_m = 0.0;       ///< centre of the circle region (m); [-1e4, 1e4]
+  double circle_y_m = 0.0;       ///< (m); [-1e4, 1e4]
+  double circle_radius_m = 1.0;  ///< (m); (0, 1e4]
+  /// Number of beacons to place; absent: the scenario's. [3, kMaxBeacons].
+  std::optional<int> beacon_count;
+  /// Spacing of the workspace grid (m); [0.01, 10], at most kMaxPlacePoints points.
+  double grid_step_m = 0.1;
+  /// Workspace polygons (m, W), each at least 3 vertices; empty: the arena's free space where
+  /// the robot's footprint can stand.
+  std::vector<std::vector<Eigen::Vector2d>> workspace;
+  int starts = 32;         ///< random layouts of the global phase; [1, 100000]
+  int local_starts = 4;    ///< local refinements (the start layout and the best samples); [1, 64]
+  int max_evals = 2000;    ///< budget of layout evaluations; [1, 1e7]
+  double max_time_s = 60;  ///< budget of wall time (s); (0, 1e6]
+  void Validate() const;
 };
 
 struct Scenario {
   std::string name = "unnamed";  ///< 1 to kMaxNameBytes bytes of UTF-8, no control characters
   std::uint64_t seed = 1;   ///< every random stream derives from it; `--seed` overrides
-  double duration_s = 60.0; ///< simulated time (s); (0, 1e6]
+  /// Simulated time (s); (0, 1e6]. Shorter than physics.step_s: FitToDuration() makes it one
+  /// step.
+  double duration_s = 60.0;
   sim::PhysicsParams physics;
   sim::ArenaConfig arena;
   /// Three to kMaxBeacons, unique ids, x and y within kMaxCoordinate.
@@ -89,14 +138,32 @@ struct Scenario {
   /// sensor by AssumedBearingNoiseStd().
   std::optional<double> localization_bearing_noise_std;
   std::optional<KidnapConfig> kidnap;
-  RenderConfig render;  ///< pictures of the run (`render:`); times within duration_s
+  RenderConfig render;  ///< pictures of the run (`render:`); FitToDuration() drops late ones
+  PlaceConfig place;    ///< beacon placement (`place:`), read by `totalsim place` only
 
   /// Validates every part and the cross-field rules (unique beacon ids, three to kMaxBeacons
   /// beacons, obstacle and beacon positions within kMaxCoordinate, start and waypoints inside the arena, sample
-  /// rate not above the physics rate) and the limits that bound a run's time and memory
-  /// (kMaxSteps, kMaxRaysPerSecond, kMaxSnapshots, kMaxFrames).
+  /// rate not above the physics rate), the limits that bound a run's time and memory
+  /// (kMaxSteps, kMaxRaysPerSecond, kMaxSnapshots, kMaxFrames) and the setup's feasibility
+  /// (ValidateFeasibility in feasibility.hpp: the robot's footprint at the start, the kidnap
+  /// target and the waypoints; beacons clear of one another and of the obstacles).
   void Validate() const;
 };
+
+/// Something FitToDuration() changed, on the field it names (a path like the ValidationError
+/// fields: "render.snapshots[0]" indexes Scenario::render.snapshots_s).
+struct ScenarioNote {
+  std::string field;
+  std::string message;  ///< one line, "field: why; what was done"
+  bool render = false;  ///< about the render: section (irrelevant when nothing is drawn)
+};
+
+/// Fits a valid scenario to its duration, so that a shortened run (`--set duration_s=N`)
+/// works: a duration below one physics step becomes one step; render.snapshots entries after
+/// the end are dropped, render.every_s longer than the run is set to 0 (it would draw nothing);
+/// a kidnap at or after the end is dropped, with expect.kidnap_recovery_s. Returns one note per
+/// change, in file order; none for a scenario that fits.
+std::vector<ScenarioNote> FitToDuration(Scenario& scenario);
 
 /// Every field of the scenario as text, doubles as exact hexadecimal floats: two scenarios
 /// are equal exactly when their fingerprints are (round-trip checks of the loader).

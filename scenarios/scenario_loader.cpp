@@ -635,7 +635,8 @@ void LoadOutput(const Context& ctx, const YAML::Node& node, const std::string& p
 
 void LoadRender(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
   const MapIn in(ctx, node, path,
-                 {"snapshots", "every_s", "frames", "width", "height", "view", "overlays"});
+                 {"snapshots", "every_s", "frames", "width", "height", "view", "overlays",
+                  "backend"});
   RenderConfig& r = s.render;
   if (auto list = in.Get("snapshots")) {
     const std::string list_path = in.PathOf("snapshots");
@@ -667,6 +668,12 @@ void LoadRender(const Context& ctx, const YAML::Node& node, const std::string& p
                                    {"perspective", RenderView::kPerspective},
                                    {"both", RenderView::kBoth}});
   }
+  if (auto b = in.Get("backend")) {
+    r.backend = ReadEnum<RenderBackend>(ctx, *b, in.PathOf("backend"),
+                                        {{"auto", RenderBackend::kAuto},
+                                         {"osmesa", RenderBackend::kOsmesa},
+                                         {"egl", RenderBackend::kEgl}});
+  }
   if (auto list = in.Get("overlays")) {
     const std::string list_path = in.PathOf("overlays");
     RenderOverlays& o = r.overlays;
@@ -693,6 +700,55 @@ void LoadRender(const Context& ctx, const YAML::Node& node, const std::string& p
   }
 }
 
+void LoadPlace(const Context& ctx, const YAML::Node& node, const std::string& path, Scenario& s) {
+  using Region = PlaceConfig::Region;
+  using Uncovered = PlaceConfig::Uncovered;
+  const MapIn in(ctx, node, path,
+                 {"objective_percentile", "uncovered", "uncovered_penalty_m",
+                  "max_uncovered_fraction", "heading_weight_m_per_rad", "min_separation_m",
+                  "region", "circle_x_m", "circle_y_m", "circle_radius_m", "beacon_count",
+                  "grid_step_m", "workspace", "starts", "local_starts", "max_evals",
+                  "max_time_s"});
+  PlaceConfig& p = s.place;
+  in.Number("objective_percentile", p.objective_percentile);
+  if (auto u = in.Get("uncovered")) {
+    p.uncovered = ReadEnum<Uncovered>(
+        ctx, *u, in.PathOf("uncovered"),
+        {{"penalty", Uncovered::kPenalty}, {"constraint", Uncovered::kConstraint}});
+  }
+  in.Number("uncovered_penalty_m", p.uncovered_penalty_m);
+  in.Number("max_uncovered_fraction", p.max_uncovered_fraction);
+  in.Number("heading_weight_m_per_rad", p.heading_weight_m_per_rad);
+  in.Number("min_separation_m", p.min_separation_m);
+  if (auto r = in.Get("region")) {
+    p.region = ReadEnum<Region>(ctx, *r, in.PathOf("region"),
+                                {{"walls", Region::kWalls}, {"circle", Region::kCircle}});
+  }
+  in.Number("circle_x_m", p.circle_x_m);
+  in.Number("circle_y_m", p.circle_y_m);
+  in.Number("circle_radius_m", p.circle_radius_m);
+  if (auto n = in.Get("beacon_count")) p.beacon_count = ReadInt(ctx, *n, in.PathOf("beacon_count"));
+  in.Number("grid_step_m", p.grid_step_m);
+  if (auto w = in.Get("workspace")) {
+    const std::string w_path = in.PathOf("workspace");
+    const YAML::Node polygons = RequireList(ctx, *w, w_path);
+    p.workspace.clear();
+    for (std::size_t i = 0; i < polygons.size(); ++i) {
+      const std::string polygon_path = Indexed(w_path, i);
+      const YAML::Node vertices = RequireList(ctx, polygons[i], polygon_path);
+      std::vector<Eigen::Vector2d> polygon;
+      for (std::size_t k = 0; k < vertices.size(); ++k) {
+        polygon.push_back(ReadVector<2>(ctx, vertices[k], Indexed(polygon_path, k)));
+      }
+      p.workspace.push_back(std::move(polygon));
+    }
+  }
+  in.Integer("starts", p.starts);
+  in.Integer("local_starts", p.local_starts);
+  in.Integer("max_evals", p.max_evals);
+  in.Number("max_time_s", p.max_time_s);
+}
+
 /// A top-level section of the file. Adding a section (sensor:, localization:, render:) is one
 /// loader function and one row here.
 struct Section {
@@ -707,7 +763,7 @@ constexpr Section kSections[] = {
     {"controller", true, LoadController}, {"expect", false, LoadExpect},
     {"output", false, LoadOutput},        {"render", false, LoadRender},
     {"sensor", false, LoadSensor},        {"localization", false, LoadLocalization},
-    {"kidnap", false, LoadKidnap},
+    {"kidnap", false, LoadKidnap},        {"place", false, LoadPlace},
 };
 
 void LoadTop(const Context& ctx, const YAML::Node& root, Scenario& s) {
@@ -835,15 +891,42 @@ std::optional<YAML::Node> NodeAt(const YAML::Node& root, const std::string& path
   return node;
 }
 
-/// Replaces a leading re-formatted number ("-0.050000000000000003 is out of range") by the
-/// text the user wrote ("-0.05 is out of range").
+/// Replaces a leading re-formatted number ("-0.050000000000000003 is out of range", or a
+/// `_deg` value that went through radians and back: "360.00000000000006") by the text the user
+/// wrote ("-0.05 is out of range").
 std::string WithUserValue(const std::string& detail, const std::optional<YAML::Node>& node) {
   if (!node || !node->IsScalar()) return detail;
   double value = 0.0;
   if (!YAML::convert<double>::decode(*node, value)) return detail;
-  const std::string formatted = totalsim::detail::FormatValue(value);
-  if (detail.rfind(formatted + " ", 0) != 0) return detail;
-  return node->Scalar() + detail.substr(formatted.size());
+  const std::size_t space = detail.find(' ');
+  if (space == std::string::npos) return detail;
+  double shown = 0.0;
+  const auto [end, ec] = std::from_chars(detail.data(), detail.data() + space, shown);
+  if (ec != std::errc() || end != detail.data() + space) return detail;
+  // A degree value converted to radians and back differs in its last bits at most.
+  const bool close = std::isfinite(value) && std::isfinite(shown) &&
+                     std::abs(shown - value) <= 1e-12 * std::abs(value);
+  const bool same = shown == value || (std::isnan(shown) && std::isnan(value)) || close;
+  if (!same) return detail;
+  return node->Scalar() + detail.substr(space);
+}
+
+/// "render.snapshots[i]" of RenderConfig::snapshots_s (the times only) as the index into the
+/// YAML list, which also holds the word end; any other path unchanged.
+std::string SnapshotYamlPath(const YAML::Node& root, const std::string& path) {
+  constexpr std::string_view kPrefix = "render.snapshots[";
+  if (path.rfind(kPrefix, 0) != 0) return path;
+  const std::optional<YAML::Node> list = NodeAt(root, "render.snapshots");
+  std::size_t wanted = 0;
+  const auto [end, ec] = std::from_chars(path.data() + kPrefix.size(),
+                                         path.data() + path.size(), wanted);
+  if (!list || !list->IsSequence() || ec != std::errc()) return path;
+  for (std::size_t i = 0, times = 0; i < list->size(); ++i) {
+    const YAML::Node item = (*list)[i];
+    if (item.IsScalar() && item.Scalar() == "end") continue;
+    if (times++ == wanted) return "render.snapshots[" + std::to_string(i) + "]";
+  }
+  return path;
 }
 
 }  // namespace
@@ -992,7 +1075,7 @@ std::string ReadScenarioFile(const std::filesystem::path& path) {
 }
 
 Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
-                            const std::vector<Override>& overrides) {
+                            const std::vector<Override>& overrides, const LoadOptions& options) {
   Context ctx(source_name, overrides);
   const YAML::Node root = ParseTree(ctx, yaml, source_name, overrides);
 
@@ -1004,12 +1087,19 @@ Scenario LoadScenarioString(std::string_view yaml, const std::string& source_nam
     const std::string path = ToYamlPath(e.field());
     ctx.Fail(path, WithUserValue(e.Detail(), NodeAt(root, path)));
   }
+  for (const ScenarioNote& note : FitToDuration(scenario)) {
+    if (!options.notes || (note.render && !options.render)) continue;
+    const std::string path = SnapshotYamlPath(root, ToYamlPath(note.field));
+    const std::string detail = ValidationError(note.field, note.message).Detail();
+    options.notes->push_back(ctx.Where(path) + ": " + Printable(path, 200) + ": " +
+                             WithUserValue(detail, NodeAt(root, path)));
+  }
   return scenario;
 }
 
 Scenario LoadScenarioFile(const std::filesystem::path& path,
-                          const std::vector<Override>& overrides) {
-  return LoadScenarioString(ReadScenarioFile(path), path.string(), overrides);
+                          const std::vector<Override>& overrides, const LoadOptions& options) {
+  return LoadScenarioString(ReadScenarioFile(path), path.string(), overrides, options);
 }
 
 std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,

@@ -63,10 +63,23 @@ Override ParseOverride(std::string_view assignment);
 /// kMaxScenarioBytes (also when it grows past it while being read).
 std::string ReadScenarioFile(const std::filesystem::path& path);
 
-/// Loads, overrides and validates the scenario file at path. Throws ScenarioError on any
-/// problem (missing or unreadable file, YAML syntax, schema, range, cross-field rules).
+/// How a scenario is loaded, and what the loader tells besides errors.
+struct LoadOptions {
+  /// False when the run draws no pictures (`totalsim run --no-render`, sweeps): the render:
+  /// section's times are still dropped after the end, but without notes.
+  bool render = true;
+  /// When set, receives one line per change that fits the scenario to its duration
+  /// (FitToDuration), located like an error, e.g. "x.yaml:40: render.snapshots[0]: 10 s is
+  /// after the end of the run (duration_s 5); dropped".
+  std::vector<std::string>* notes = nullptr;
+};
+
+/// Loads, overrides and validates the scenario file at path, then fits it to its duration
+/// (FitToDuration: nothing after the end is an error). Throws ScenarioError on any problem
+/// (missing or unreadable file, YAML syntax, schema, range, cross-field rules, feasibility).
 Scenario LoadScenarioFile(const std::filesystem::path& path,
-                          const std::vector<Override>& overrides = {});
+                          const std::vector<Override>& overrides = {},
+                          const LoadOptions& options = {});
 
 /// The scenario file at path with the overrides applied, as YAML text that loads back into the
 /// same Scenario (comments and formatting are not kept). Throws ScenarioError like
@@ -77,7 +90,8 @@ std::string EffectiveScenarioYaml(const std::filesystem::path& path,
 /// As LoadScenarioFile, from YAML text; source_name stands for the file name in messages.
 /// Text longer than kMaxScenarioBytes is rejected like a file that large.
 Scenario LoadScenarioString(std::string_view yaml, const std::string& source_name,
-                            const std::vector<Override>& overrides = {});
+                            const std::vector<Override>& overrides = {},
+                            const LoadOptions& options = {});
 
 /// As EffectiveScenarioYaml, from YAML text (e.g. the text of ReadScenarioFile, so that a
 /// caller that loads and records a scenario reads the file only once).

@@ -26,7 +26,8 @@ void SensorParams::Validate() const {
   RequireInRange("encoder_ticks_per_rev", encoder_ticks_per_rev, 1.0, 1e9);
   RequireInRange("angle_noise_std_deg", angle_noise_std_deg, 0.0, 45.0);
   RequireInRange("max_range_m", max_range_m, 0.0, 1e4, /*lo_open=*/true);
-  RequireInRange("height_m", height_m, 0.0, 100.0, /*lo_open=*/true);
+  // Open at 100 m: the beam must pass below a beacon top, and beacons are at most 100 m tall.
+  RequireInRange("height_m", height_m, 0.0, 100.0, /*lo_open=*/true, /*hi_open=*/true);
   RequireInRange("x_m", x_m, -10.0, 10.0);
   RequireInRange("y_m", y_m, -10.0, 10.0);
   RequireInRange("miss_probability", miss_probability, 0.0, 1.0);

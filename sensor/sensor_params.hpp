@@ -42,7 +42,7 @@ struct SensorParams {
   double angle_noise_std_deg = 0.01;
   /// Beam range from the turret axis (m): nothing farther is seen; (0, 1e4].
   double max_range_m = 10.0;
-  /// Height of the beam above the ground (m); must be below every beacon's top; (0, 100].
+  /// Height of the beam above the ground (m); must be below every beacon's top; (0, 100).
   double height_m = 0.25;
   /// Turret axis position in the base frame B (m), x forward, y left; each in [-10, 10] (the
   /// chassis is at most 10 m long). Bearings are measured from this point.

@@ -408,11 +408,12 @@ TEST(HostileScenarioTest, AliasBombIsStoppedEarly) {
 
 TEST(HostileScenarioTest, ModestAliasesLoadAndRoundTrip) {
   const std::string text =
-      "beacons:\n  - {id: 1, position: &p [0.0, 1.0]}\n  - {id: 2, position: [-0.866, -0.5]}\n"
-      "  - {id: 3, position: [0.866, -0.5]}\ncontroller:\n  waypoints: [*p, [1.0, -1.0], *p]\n";
+      "beacons:\n  - {id: 1, position: [0.0, 1.0]}\n  - {id: 2, position: [-0.866, -0.5]}\n"
+      "  - {id: 3, position: [0.866, -0.5]}\n"
+      "controller:\n  waypoints: [&p [0.5, 0.5], [1.0, -1.0], *p]\n";
   const Scenario s = LoadScenarioString(text, "x.yaml");
   ASSERT_EQ(s.controller.waypoints_W.size(), 3u);
-  EXPECT_EQ(s.controller.waypoints_W[2], Eigen::Vector2d(0.0, 1.0));
+  EXPECT_EQ(s.controller.waypoints_W[2], Eigen::Vector2d(0.5, 0.5));
   const Scenario again = LoadScenarioString(EffectiveScenarioYamlString(text, "x.yaml"), "e.yaml");
   EXPECT_EQ(ScenarioFingerprint(again), ScenarioFingerprint(s));
 }

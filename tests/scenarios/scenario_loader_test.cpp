@@ -5,8 +5,11 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "scenarios/closed_loop.hpp"
 #include "scenarios/loader_support.hpp"
+#include "scenarios/runner.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -37,6 +40,133 @@ TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsAndValidates) {
     ++count;
   }
   EXPECT_GE(count, 3);
+}
+
+/// Every shipped scenario: scenarios/*.yaml and scenarios/tests/*.yaml.
+std::vector<std::filesystem::path> ShippedScenarios() {
+  std::vector<std::filesystem::path> files;
+  const std::filesystem::path root = std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios";
+  for (const auto& dir : {root, root / "tests"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+    }
+  }
+  return files;
+}
+
+TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsShortened) {
+  const std::vector<std::filesystem::path> files = ShippedScenarios();
+  ASSERT_GE(files.size(), 10u);
+  for (const std::filesystem::path& file : files) {
+    for (const char* duration : {"0.5", "5", "0.0001"}) {
+      SCOPED_TRACE(file.string() + " --set duration_s=" + duration);
+      std::vector<std::string> notes;
+      Scenario s;
+      ASSERT_NO_THROW(s = LoadScenarioFile(file, {{"duration_s", duration}}, {.notes = &notes}));
+      EXPECT_NO_THROW(s.Validate());
+      EXPECT_GE(s.duration_s, s.physics.step_s);
+      for (double t : s.render.snapshots_s) EXPECT_LE(t, s.duration_s);
+      if (s.kidnap) {
+        EXPECT_LT(s.kidnap->t_s, s.duration_s);
+      }
+      for (const std::string& note : notes) {
+        EXPECT_THAT(note, StartsWith(file.string()));
+        EXPECT_EQ(note.find('\n'), std::string::npos);
+      }
+    }
+  }
+}
+
+TEST(ScenarioLoaderTest, WhatFallsAfterTheEndIsDroppedWithANote) {
+  const std::string yaml = std::string(kMinimal) +
+                           "duration_s: 12\n"                                            // 7
+                           "render:\n"                                                   // 8
+                           "  snapshots: [end, 10, 2, 30.5]\n"                           // 9
+                           "  every_s: 20\n"                                             // 10
+                           "sensor: {}\n"                                                // 11
+                           "kidnap: {t_s: 8, x: 0, y: 0}\n"                              // 12
+                           "expect: {kidnap_recovery_s: 1}\n";                           // 13
+  std::vector<std::string> notes;
+  const Scenario s = LoadScenarioString(yaml, "x.yaml", {{"duration_s", "5"}}, {.notes = &notes});
+  EXPECT_EQ(s.render.snapshots_s, std::vector<double>{2.0});
+  EXPECT_TRUE(s.render.snapshot_at_end);
+  EXPECT_EQ(s.render.every_s, 0.0);
+  EXPECT_FALSE(s.kidnap.has_value());
+  EXPECT_FALSE(s.expect.kidnap_recovery_s.has_value());
+  EXPECT_THAT(notes, ::testing::ElementsAre(
+                         "x.yaml:9: render.snapshots[1]: 10 s is after the end of the run "
+                         "(duration_s 5); dropped",
+                         "x.yaml:9: render.snapshots[3]: 30.5 s is after the end of the run "
+                         "(duration_s 5); dropped",
+                         "x.yaml:10: render.every_s: 20 s is longer than the run (duration_s 5), "
+                         "no snapshot falls in it; dropped",
+                         "x.yaml:12: kidnap.t_s: 8 s is at or after the end of the run "
+                         "(duration_s 5); the kidnap is dropped",
+                         "x.yaml:13: expect.kidnap_recovery_s: dropped with the kidnap (kidnap.t_s "
+                         "8 s, after the end)"));
+  // Without pictures (--no-render, sweeps) the render notes are left out; the rest stay.
+  notes.clear();
+  LoadScenarioString(yaml, "x.yaml", {{"duration_s", "5"}}, {.render = false, .notes = &notes});
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_THAT(notes[0], StartsWith("x.yaml:12: kidnap.t_s:"));
+  // At full length nothing is dropped.
+  notes.clear();
+  LoadScenarioString(yaml, "x.yaml", {{"duration_s", "40"}}, {.notes = &notes});
+  EXPECT_THAT(notes, ::testing::IsEmpty());
+}
+
+TEST(ScenarioLoaderTest, ADurationBelowOneStepRunsOneStep) {
+  std::vector<std::string> notes;
+  const Scenario s = LoadScenarioString(kMinimal, "x.yaml", {{"duration_s", "0.0001"}},
+                                        {.notes = &notes});
+  EXPECT_EQ(s.duration_s, s.physics.step_s);
+  EXPECT_THAT(notes, ::testing::ElementsAre(
+                         "x.yaml (--set duration_s=0.0001): duration_s: 0.0001 is shorter than one "
+                         "physics step (physics.step_s 0.001); the run is one step"));
+  const RunSummary summary = RunScenario(s, {});
+  EXPECT_EQ(summary.steps, 1);
+}
+
+TEST(ScenarioLoaderTest, AShortenedShippedScenarioRuns) {
+  const Scenario s = LoadScenarioFile(
+      std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios/tests/kidnapped.yaml",
+      {{"duration_s", "0.3"}});
+  EXPECT_FALSE(s.kidnap.has_value());
+  const RunSummary summary = RunScenario(s, {});
+  EXPECT_EQ(summary.steps, 300);
+  EXPECT_EQ(summary.extra.count("kidnap_recovery_s"), 0u);
+}
+
+TEST(ScenarioLoaderTest, EveryDocumentedSensorSettingGivesAValidLocalizer) {
+  // The localizer's assumed bearing noise derives from the sensor: 45 deg of noise, one encoder
+  // tick and 8 rays per revolution give about 1.99 rad, within its [0, pi].
+  const std::string extreme = std::string(kMinimal) +
+                              "sensor: {angle_noise_std_deg: 45, encoder_ticks_per_rev: 1, "
+                              "rays_per_rev: 8}\n";
+  const Scenario s = LoadScenarioString(extreme, "x.yaml", {{"duration_s", "0.2"}});
+  EXPECT_NO_THROW(EffectiveLocalizerParams(s).Validate());
+  EXPECT_NO_THROW(RunScenario(s, {}));
+  for (const char* ticks : {"1", "2"}) {
+    const Scenario t = LoadScenarioString(kMinimal, "x.yaml",
+                                          {{"sensor.encoder_ticks_per_rev", ticks},
+                                           {"duration_s", "0.2"}});
+    EXPECT_NO_THROW(EffectiveLocalizerParams(t).Validate()) << ticks;
+  }
+}
+
+TEST(ScenarioLoaderTest, MinFixesAcceptedZeroDisablesTheCheck) {
+  const Scenario s = LoadScenarioString(std::string(kMinimal) + "sensor: {}\n", "x.yaml",
+                                        {{"expect.min_fixes_accepted", "0"}});
+  EXPECT_EQ(s.expect.min_fixes_accepted, 0.0);
+  EXPECT_THAT(LoadError(std::string(kMinimal) + "sensor: {}\n",
+                        {{"expect.min_fixes_accepted", "-1"}}),
+              HasSubstr("expect.min_fixes_accepted: -1 is out of range [0, inf)"));
+}
+
+TEST(ScenarioLoaderTest, DegreeValuesAreQuotedAsWritten) {
+  EXPECT_EQ(LoadError(kMinimal, {{"robot.start.theta_deg", "360.0000001"}}),
+            "x.yaml (--set robot.start.theta_deg=360.0000001): robot.start.theta_deg: "
+            "360.0000001 is out of range [-360, 360]");
 }
 
 TEST(ScenarioLoaderTest, DefaultScenarioHasTheDocumentedValues) {
@@ -174,7 +304,7 @@ TEST(ScenarioLoaderTest, CrossFieldRules) {
 
 TEST(ScenarioLoaderTest, OverridesChangeValuesBeforeValidation) {
   const Scenario s = LoadScenarioString(
-      std::string(kMinimal) + "arena: {obstacles: [{type: cylinder, position: [1, 1]}]}\n",
+      std::string(kMinimal) + "arena: {obstacles: [{type: cylinder, position: [1.6, 1.6]}]}\n",
       "x.yaml",
       {ParseOverride("robot.encoder_ticks_per_rev=512"),
        ParseOverride("controller.waypoints=[[0,0],[1,1]]"),

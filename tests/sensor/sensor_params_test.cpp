@@ -54,6 +54,8 @@ TEST(SensorParamsTest, ValidateRejectsBadValuesNamingTheField) {
       {"max_range_m", [&](SensorParams& p) { p.max_range_m = inf; }},
       {"height_m", [](SensorParams& p) { p.height_m = 0.0; }},
       {"height_m", [](SensorParams& p) { p.height_m = 101.0; }},
+      // Open at 100 m: no beacon (at most 100 m tall) has its top above such a beam.
+      {"height_m", [](SensorParams& p) { p.height_m = 100.0; }},
       {"x_m", [&](SensorParams& p) { p.x_m = nan; }},
       {"y_m", [&](SensorParams& p) { p.y_m = inf; }},
       {"miss_probability", [](SensorParams& p) { p.miss_probability = -0.1; }},
