@@ -85,6 +85,7 @@ void Robot::Step() {
 
 void Robot::Teleport(const Pose2& X_WB) {
   body_->Teleport(X_WB);
+  ++teleports_;
   applied_ = {};
   body_->SetWheelSpeeds(0.0, 0.0);
 }

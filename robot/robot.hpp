@@ -53,6 +53,8 @@ class Robot {
   /// Moves the robot (truth only) to X_WB at rest, for a kidnapped-robot scenario. The
   /// encoders and the odometry are not told; the motor targets restart from zero.
   void Teleport(const Pose2& X_WB);
+  /// Number of Teleport() calls so far: a step in which it grows moved the robot without motion.
+  std::int64_t teleports() const { return teleports_; }
 
   Pose2 TruePose() const { return body_->TruePose(); }
   /// Latest encoder readings (ticks).
@@ -78,6 +80,7 @@ class Robot {
   Odometry odometry_;
   WheelSpeeds command_;
   WheelSpeeds applied_;
+  std::int64_t teleports_ = 0;
 };
 
 }  // namespace totalsim::robot

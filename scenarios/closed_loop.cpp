@@ -7,6 +7,7 @@
 #include <string>
 
 #include "localization/beacon_localizer.hpp"
+#include "scenarios/localization_health.hpp"
 #include "scenarios/seeds.hpp"
 #include "sensor/beacon_sensor.hpp"
 
@@ -14,6 +15,9 @@ namespace totalsim::scenarios {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// estimate_source of a run whose localizer never initialized.
+constexpr const char* kNoEstimateSource = "none";
 
 /// True poses kept for evaluating fixes: 512 steps (0.5 s at 1 kHz) cover the span of a pass
 /// and the time a detection can lie before the step that reports it.
@@ -100,6 +104,7 @@ class ClosedLoopObserver final : public RunObserver {
         truth_(kTruthHistory),
         kidnap_step_(KidnapStep(scenario)),
         source_(localization::ToString(scenario.localization.fusion)),
+        health_(scenario),
         sensor_range_m_(std::min(scenario.sensor->max_range_m, scenario.arena.size_m.norm())) {}
 
   void OnStart(RunState& state) override {
@@ -107,6 +112,7 @@ class ClosedLoopObserver final : public RunObserver {
     localizer_.AddOdometry(state.t_s, state.X_WB_odom);
     // The sensor's first call only primes it (a ray exactly at t = 0); no detection yet.
     Ingest(state, sensor_.Update(state.world, state.t_s, state.X_WB_true));
+    health_.OnStep(state.world, sensor_, state.t_s, state.X_WB_true);
     Publish(state);
   }
 
@@ -118,6 +124,7 @@ class ClosedLoopObserver final : public RunObserver {
     truth_.Push(state.t_s, state.X_WB_true);
     localizer_.AddOdometry(state.t_s, state.X_WB_odom);
     Ingest(state, sensor_.Update(state.world, state.t_s, state.X_WB_true));
+    health_.OnStep(state.world, sensor_, state.t_s, state.X_WB_true);
     Publish(state);
   }
 
@@ -171,11 +178,7 @@ class ClosedLoopObserver final : public RunObserver {
                 expect.fix_position_rmse_m);
     CheckAtMost(summary, "fix_heading_rmse_deg", RadToDeg(fix_errors_.heading_rmse()),
                 expect.fix_heading_rmse_deg);
-    if (expect.min_fixes_accepted &&
-        !(static_cast<double>(c.fixes_accepted) >= *expect.min_fixes_accepted)) {
-      Fail(summary, "fixes_accepted", static_cast<double>(c.fixes_accepted), "<",
-           *expect.min_fixes_accepted);
-    }
+    CheckHealth(summary);
     if (kidnap_step_ >= 0) {
       const double kidnap_t_s = static_cast<double>(kidnap_step_) * state.world.step_s();
       double recovery_s = kNaN;  // still off track at the end: never recovered
@@ -189,9 +192,52 @@ class ClosedLoopObserver final : public RunObserver {
   }
 
  private:
+  /// The localization-health verdict (LocalizationHealth): the estimate initialized, enough
+  /// fixes accepted; when either fails, one more line per reason a beacon was never seen.
+  void CheckHealth(RunSummary& summary) const {
+    health_.AddTo(summary.extra);
+    const localization::LocalizerCounters& c = localizer_.counters();
+    bool failed = false;
+    if (!localizer_.estimate().initialized) {
+      summary.failures.emplace_back(
+          "estimate_initialized false: the localizer never got a usable fix, the estimate "
+          "stayed the start pose moved by odometry");
+      failed = true;
+    }
+    const std::int64_t required = health_.fixes_required();
+    if (required > 0 && c.fixes_accepted < required) {
+      char line[400];
+      if (health_.default_requirement()) {
+        char why[96];
+        if (health_.fixes_expected() > 0.0) {
+          std::snprintf(why, sizeof why, "half of the %.4g fixes", health_.fixes_expected());
+        } else {
+          std::snprintf(why, sizeof why, "at least 1 fix, while no fix is");
+        }
+        std::snprintf(line, sizeof line,
+                      "fixes_accepted %ld < %lld: %s expected from the beacon layout and sensor "
+                      "settings (%lld passes predicted, %ld detected, %ld fixes rejected; "
+                      "expect.min_fixes_accepted sets another minimum)",
+                      c.fixes_accepted, static_cast<long long>(required), why,
+                      static_cast<long long>(health_.passes_predicted()),
+                      static_cast<long>(sensor_.detections_reported()), c.fixes_rejected);
+      } else {
+        std::snprintf(line, sizeof line, "fixes_accepted %ld < %lld", c.fixes_accepted,
+                      static_cast<long long>(required));
+      }
+      summary.failures.emplace_back(line);
+      failed = true;
+    }
+    if (!failed) return;
+    summary.pass = false;
+    for (std::string& line : health_.NeverSeenCauses()) summary.failures.push_back(std::move(line));
+  }
+
   void Ingest(const RunState& state, std::span<const localization::BeaconDetection> detections) {
     (void)state;
+    for (int id : sensor_.missed_beacon_ids()) health_.OnMissed(id);
     for (const localization::BeaconDetection& d : detections) {
+      health_.OnDetection(d);
       const std::optional<localization::FixRecord> fix = localizer_.AddDetection(d);
       if (!fix || !fix->result.ok()) continue;
       if (!fix->accepted()) RememberRejected(fix->result.p_WB);
@@ -203,7 +249,9 @@ class ClosedLoopObserver final : public RunObserver {
 
   void Publish(RunState& state) const {
     state.X_WB_est = localizer_.estimate().X_WB;
-    state.estimate_source = source_;
+    // "none" while the localizer has no pose: the estimate is then the start pose moved by
+    // odometry, not the product of the fusion mode.
+    state.estimate_source = localizer_.estimate().initialized ? source_ : kNoEstimateSource;
     state.sensor_beam_rad = sensor_.beam_angle_rad();
     state.sensor_range_m = sensor_range_m_;
     state.rejected_fixes_W = rejected_W_;
@@ -226,6 +274,7 @@ class ClosedLoopObserver final : public RunObserver {
   localization::OdometryBuffer truth_;
   std::int64_t kidnap_step_;
   std::string source_;
+  LocalizationHealth health_;
   FixErrorStats fix_errors_;
   std::optional<double> last_off_track_t_s_;
   bool off_track_at_last_sample_ = false;

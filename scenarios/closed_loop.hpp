@@ -7,7 +7,13 @@
 ///   1. AddOdometry(t, X_OB) with the robot's odometry (O coincides with W at the start);
 ///   2. the sensor sweeps its rays over the step (true chassis pose) and every detection goes to
 ///      AddDetection, in time order;
-///   3. state.X_WB_est = estimate().X_WB and state.estimate_source = the fusion mode.
+///   3. the localization health (LocalizationHealth) counts the detections and missed passes and,
+///      once per turret revolution, predicts the passes the layout allows;
+///   4. state.X_WB_est = estimate().X_WB and state.estimate_source = the fusion mode, or "none"
+///      while the localizer has not initialized.
+/// At the end (OnFinish) the run fails when the estimate never initialized or fewer fixes were
+/// accepted than LocalizationHealth::fixes_required(), with one more failure line per reason a
+/// beacon was never seen.
 /// Each ToTal fix with an ok status is compared with the TRUE pose at the fix's time t_s (the
 /// detection time of its newest bearing, which lies at most a few steps back): a short ring buffer
 /// of true poses, one per step, is interpolated there (localization::OdometryBuffer reused as a

@@ -71,37 +71,6 @@ void Check(const char* name, double actual, const std::optional<double>& limit,
   summary.pass = false;
 }
 
-/// A one-line progress bar on stderr, redrawn at most ten times a second.
-class ProgressBar {
- public:
-  explicit ProgressBar(double duration_s) : duration_s_(duration_s) {}
-  void Update(double t_s, Clock::time_point now, Clock::time_point start) {
-    if (now < next_draw_) return;
-    next_draw_ = now + std::chrono::milliseconds(100);
-    Draw(t_s, std::chrono::duration<double>(now - start).count());
-  }
-  void Finish(double t_s, double wall_s) {
-    Draw(t_s, wall_s);
-    std::fputc('\n', stderr);
-  }
-
- private:
-  void Draw(double t_s, double wall_s) const {
-    constexpr int kWidth = 30;
-    const double fraction = std::clamp(t_s / duration_s_, 0.0, 1.0);
-    const int filled = static_cast<int>(fraction * kWidth);
-    char bar[kWidth + 1];
-    for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
-    bar[kWidth] = '\0';
-    std::fprintf(stderr, "\r[%s] %3.0f%%  %.1f / %.1f s  %.0fx real time ", bar, 100.0 * fraction,
-                 t_s, duration_s_, wall_s > 0.0 ? t_s / wall_s : 0.0);
-    std::fflush(stderr);
-  }
-
-  double duration_s_;
-  Clock::time_point next_draw_{};
-};
-
 nlohmann::json TrackJson(const TrackErrors& e) {
   return {{"position_rmse_m", e.position_rmse_m},
           {"position_max_m", e.position_max_m},
@@ -164,6 +133,9 @@ nlohmann::json RunSummary::ToJson() const {
       {"waypoints_reached", waypoints_reached},
       {"waypoint_count", waypoint_count},
       {"distance_travelled_m", distance_travelled_m},
+      {"odometry_distance_m", odometry_distance_m},
+      {"watchdog", watchdog ? nlohmann::json{{"t_s", watchdog->t_s}, {"cause", watchdog->cause}}
+                            : nlohmann::json(nullptr)},
       {"final_state_hash", HexHash(final_state_hash)},
       {"pass", pass},
       {"failures", failures},
@@ -194,7 +166,9 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
     }
     std::vector<RunOutput::ExtraFile> extra_files;
     for (const auto& [name, bytes] : options.extra_files) extra_files.push_back({name, bytes});
-    output = std::make_unique<RunOutput>(*options.out_dir, extra_columns, extra_files);
+    output = std::make_unique<RunOutput>(
+        *options.out_dir, extra_columns, extra_files,
+        RunOutput::Identity{RunScenarioFingerprint(scenario), options.input_files});
   }
 
   sim::World world(scenario.physics, scenario.arena, scenario.beacons);
@@ -229,12 +203,19 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   take_sample();
 
   const std::int64_t steps = StepCount(scenario);
-  std::optional<ProgressBar> progress;
-  if (options.progress) progress.emplace(static_cast<double>(steps) * world.step_s());
+  PhysicsWatchdog watchdog(scenario);
+  watchdog.Reset(state.t_s, state.X_WB_true);
+  double true_distance_m = 0.0;
+  Eigen::Vector2d previous_p_WB = state.X_WB_true.p;
+  std::int64_t teleports = robot.teleports();
+  const double duration_s = static_cast<double>(steps) * world.step_s();
   const Clock::time_point start = Clock::now();
+  const auto wall_s = [&start] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
   for (std::int64_t k = 0; k < steps; ++k) {
     if (stop_requested()) {
-      if (progress) std::fputc('\n', stderr);
+      if (options.progress) options.progress->OnEnd(state.t_s, duration_s, wall_s(), false);
       throw RunInterrupted(state.t_s, static_cast<double>(steps) * world.step_s());
     }
     const Pose2* feedback = &state.X_WB_odom;
@@ -252,11 +233,21 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
     state.X_WB_est = state.X_WB_odom;
     for (RunObserver* o : observers) o->OnStep(state);
 
+    // A teleport (the kidnap's, in an OnStep above) is neither travel nor speed.
+    const bool teleported = robot.teleports() != teleports;
+    teleports = robot.teleports();
+    if (!teleported) true_distance_m += (state.X_WB_true.p - previous_p_WB).norm();
+    previous_p_WB = state.X_WB_true.p;
+    if (watchdog.Check(state.t_s, state.X_WB_true, robot.body().TiltRad(), teleported)) {
+      take_sample();  // the row of the step that went wrong, then the run stops
+      break;
+    }
     if (state.step >= sample_clock.next_step()) take_sample();
-    if (progress && (k & 255) == 0) progress->Update(state.t_s, Clock::now(), start);
+    if (options.progress && (k & 255) == 0)
+      options.progress->OnProgress(state.t_s, duration_s, wall_s());
   }
   const double wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (progress) progress->Finish(state.t_s, wall_time_s);
+  if (options.progress) options.progress->OnEnd(state.t_s, duration_s, wall_time_s, true);
 
   RunSummary summary;
   summary.scenario = scenario.name;
@@ -279,7 +270,16 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
                                   ? n_waypoints
                                   : follower.laps_completed() * n_waypoints +
                                         static_cast<std::int64_t>(follower.target_index());
-  summary.distance_travelled_m = robot.odometry().distance_m();
+  summary.distance_travelled_m = true_distance_m;
+  summary.odometry_distance_m = robot.odometry().distance_m();
+  summary.watchdog = watchdog.trip();
+  if (summary.watchdog) {
+    char line[320];
+    std::snprintf(line, sizeof line, "watchdog: stopped at t = %.3f s: %s", summary.watchdog->t_s,
+                  summary.watchdog->cause.c_str());
+    summary.failures.emplace_back(line);
+    summary.pass = false;
+  }
   summary.final_state_hash = world.StateHash();
 
   const ExpectConfig& expect = scenario.expect;
@@ -293,7 +293,7 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
         expect.final_heading_error_deg, summary);
 
   for (RunObserver* o : observers) o->OnFinish(state, summary);
-  if (output) output->Commit(summary.ToJson().dump(2) + "\n");
+  if (output) output->Commit(summary.ToJson(), summary.output_files);
   return summary;
 }
 

@@ -11,7 +11,11 @@
 ///      and the odometry is updated;
 ///   3. the estimate is set to the odometry, then every observer's OnStep runs (a localizer
 ///      observer replaces the estimate there);
-///   4. on a sample step (every 1 / output.sample_hz, starting with t = 0): the metrics take the
+///   4. the true path length grows by the step's true displacement (not at a teleport), and the
+///      physics watchdog (PhysicsWatchdog) checks the true state: on a violation a last row is
+///      taken at this step and the run ends here, FAIL, as if it were complete (summary.json
+///      `watchdog` says when and why);
+///   5. on a sample step (every 1 / output.sample_hz, starting with t = 0): the metrics take the
 ///      sample and a row is written.
 /// Sensors, localizers and renderers plug in as RunObserver objects; the loop does not change.
 
@@ -30,6 +34,7 @@
 #include "robot/diff_drive_kinematics.hpp"
 #include "robot/robot.hpp"
 #include "robot/waypoint_follower.hpp"
+#include "scenarios/physics_watchdog.hpp"
 #include "scenarios/scenario.hpp"
 #include "sim/world.hpp"
 
@@ -51,8 +56,10 @@ struct RunSummary {
   std::string scenario;       ///< Scenario::name
   std::string scenario_file;  ///< as given in RunOptions; may be empty
   std::uint64_t seed = 0;
-  std::string feedback;         ///< truth, odometry or estimate
-  std::string estimate_source;  ///< what produced the estimate ("odometry" until a localizer)
+  std::string feedback;  ///< truth, odometry or estimate
+  /// What produced the estimate: "odometry" without a sensor, else the fusion mode, or "none"
+  /// when the localizer never initialized (the start pose moved by odometry).
+  std::string estimate_source;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;             ///< of the stepping loop (s), without setup
   double real_time_factor = 0.0;        ///< sim_time_s / wall_time_s
@@ -63,11 +70,19 @@ struct RunSummary {
   double final_waypoint_error_m = 0.0;  ///< true distance to the last waypoint at the end (m)
   std::int64_t waypoints_reached = 0;   ///< waypoints reached, counting repeats of a loop
   std::int64_t waypoint_count = 0;
-  double distance_travelled_m = 0.0;                ///< path length rolled, from the odometry (m)
+  /// True path length of the base B (m): the sum of its true displacement per physics step;
+  /// the kidnap's teleport is not travel.
+  double distance_travelled_m = 0.0;
+  double odometry_distance_m = 0.0;  ///< path length by the odometry (m), from the wheel ticks
+  /// Set when the physics watchdog stopped the run (PhysicsWatchdog): when and why.
+  std::optional<WatchdogTrip> watchdog;
   std::uint64_t final_state_hash = 0;               ///< sim::World::StateHash() at the end
   bool pass = true;                                 ///< every expect: criterion held
   std::vector<std::string> failures;                ///< one line per unmet criterion
   nlohmann::json extra = nlohmann::json::object();  ///< observers' additions to summary.json
+  /// Files of the run directory written by observers (pictures), relative to it, '/'
+  /// separated; listed in summary.json "files" with the run's own (not part of ToJson()).
+  std::vector<std::string> output_files;
 
   /// The summary.json object (every field above, extra merged in at the top level).
   nlohmann::json ToJson() const;
@@ -119,14 +134,29 @@ class RunObserver {
   virtual void OnFinish(const RunState&, RunSummary&) {}
 };
 
+/// Receives the progress of a run, on the thread that runs it: the CLI draws a bar and prints
+/// an estimate of the duration; the library itself writes nothing to the terminal.
+class RunProgress {
+ public:
+  virtual ~RunProgress() = default;
+  /// After the first physics step, then every 256 steps: the simulated time reached and the
+  /// run's duration (s), and the wall time of the stepping loop so far (s).
+  virtual void OnProgress(double t_s, double duration_s, double wall_s) = 0;
+  /// Once, after the last step (completed) or when the run stops early (stop request).
+  virtual void OnEnd(double t_s, double duration_s, double wall_s, bool completed) = 0;
+};
+
 /// How to run.
 struct RunOptions {
   /// Where to write the run directory; nothing is written when absent.
   std::optional<std::filesystem::path> out_dir;
   /// Shown in the summary; the runner does not read it.
   std::string scenario_file;
-  /// Draw a progress bar on stderr (the CLI enables it when stderr is a terminal).
-  bool progress = false;
+  /// Told of the run's progress when set; not owned, must outlive the call.
+  RunProgress* progress = nullptr;
+  /// Input files of the run (the scenario file): the run refuses (OutputError) an out_dir
+  /// where it would replace one of them (compared by file identity, not by name).
+  std::vector<std::filesystem::path> input_files;
   /// Plug-ins, called in this order; not owned, must outlive the call.
   std::vector<RunObserver*> observers;
   /// When set (e.g. by a SIGINT handler), the run stops at the next physics step and throws
@@ -149,7 +179,9 @@ class RunInterrupted : public std::runtime_error {
 
 /// Runs the scenario. Throws ValidationError on an invalid scenario, OutputError (before
 /// the first step) when out_dir cannot be created or written, and RunInterrupted when
-/// options.stop is set before the last step. With out_dir, every file is written under a
+/// options.stop is set before the last step. A run stopped by the physics watchdog returns
+/// normally (pass false, summary.watchdog set), its files written with the rows so far. With
+/// out_dir, every file is written under a
 /// temporary name and renamed into place at the end; on an exception none of them is left
 /// behind (files of an earlier run in out_dir stay as they were). A stop request that comes
 /// after the last step is not seen: the files are then renamed into place as usual.

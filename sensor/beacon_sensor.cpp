@@ -46,6 +46,7 @@ BeaconSensor::BeaconSensor(const SensorParams& params, std::uint64_t seed)
       rng_(seed) {
   // A few passes per step at most in any sensible scene; more only grows the capacity once.
   detections_.reserve(16);
+  missed_ids_.reserve(16);
 }
 
 std::span<const localization::BeaconDetection> BeaconSensor::Update(const sim::World& world,
@@ -55,6 +56,7 @@ std::span<const localization::BeaconDetection> BeaconSensor::Update(const sim::W
     throw std::invalid_argument("BeaconSensor::Update: t_s and X_WB_true must be finite");
   }
   detections_.clear();
+  missed_ids_.clear();
   if (!primed_) {
     params_.ValidateAgainst(world.beacons());
     primed_ = true;
@@ -132,6 +134,7 @@ void BeaconSensor::EndPass() {
   const double z = normal_(rng_);
   if (u < params_.miss_probability) {
     ++passes_missed_;
+    missed_ids_.push_back(pass_beacon_id_);
     return;
   }
 

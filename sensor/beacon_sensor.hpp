@@ -92,6 +92,9 @@ class BeaconSensor {
   std::int64_t passes_missed() const { return passes_missed_; }
   /// Detections reported: passes_seen() - passes_missed().
   std::int64_t detections_reported() const { return passes_seen_ - passes_missed_; }
+  /// Beacon ids of the passes dropped by miss_probability in the last Update(), in time order;
+  /// valid until the next call.
+  std::span<const int> missed_beacon_ids() const { return missed_ids_; }
 
   const SensorParams& params() const { return params_; }
 
@@ -132,6 +135,7 @@ class BeaconSensor {
   std::array<Eigen::Vector3d, kChunk> to_W_;
   std::array<sim::RayHit, kChunk> hits_;
   std::vector<localization::BeaconDetection> detections_;
+  std::vector<int> missed_ids_;
 };
 
 }  // namespace totalsim::sensor

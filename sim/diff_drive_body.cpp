@@ -182,6 +182,15 @@ Eigen::Vector2d DiffDriveBody::TrueTwist() const {
   return {static_cast<double>(v_WB.dot(x_W)), static_cast<double>(c.getAngularVelocity().z())};
 }
 
+double DiffDriveBody::TiltRad() const {
+  // The chassis z axis in W is the basis' third column; atan2 keeps small tilts exact (acos
+  // of a float near 1 would round them to 0 below about 0.02 deg).
+  const btMatrix3x3& R = impl_->chassis->getWorldTransform().getBasis();
+  const double x = R[0][2];
+  const double y = R[1][2];
+  return std::atan2(std::hypot(x, y), static_cast<double>(R[2][2]));
+}
+
 double DiffDriveBody::left_wheel_angle_rad() const { return impl_->wheel_angle_rad[0]; }
 double DiffDriveBody::right_wheel_angle_rad() const { return impl_->wheel_angle_rad[1]; }
 

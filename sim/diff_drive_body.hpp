@@ -54,6 +54,9 @@ class DiffDriveBody {
   Eigen::Isometry3d TruePose3d() const;
   /// True forward speed of B along the chassis x axis (m/s) and yaw rate (rad/s).
   Eigen::Vector2d TrueTwist() const;
+  /// Tilt of the chassis: the angle between its z axis and the world's vertical (rad, in
+  /// [0, pi]); 0 standing level, pi upside down. At least the larger of |roll| and |pitch|.
+  double TiltRad() const;
 
   /// Unwrapped wheel angles relative to the chassis (rad), accumulated every physics step from
   /// Bullet's wrapped hinge angle; positive when the wheel rolls the robot forward. Start at 0.

@@ -139,7 +139,11 @@ TEST_F(HostileRunTest, TenThousandPillarsRun) {
     text += "    - {type: cylinder, position: [" + std::to_string(-9.5 + 0.19 * (i % 100)) + ", " +
             std::to_string(0.5 + 0.09 * (i / 100)) + "], radius_m: 0.01}\n";
   }
-  text += "sensor: {rotation_hz: 10}\n";
+  // 0.05 s is half a turret revolution, too short for a fix: start from the known pose and
+  // ask for none, so that the verdict is about the run, not the localization.
+  text +=
+      "sensor: {rotation_hz: 10}\nlocalization: {initial_pose_known: true}\n"
+      "expect: {min_fixes_accepted: 0}\n";
   const fs::path file = Write("pillars.yaml", text);
   const CliResult r = Run(file);
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -140,7 +140,9 @@ TEST_F(RobotStepTest, TeleportMovesTheTruthButNotTheOdometry) {
   Pose2 target;
   target.p = {-3.0, 2.0};
   target.theta = 1.0;
+  EXPECT_EQ(robot.teleports(), 0);
   robot.Teleport(target);
+  EXPECT_EQ(robot.teleports(), 1) << "counted, so that a runner can tell a jump from motion";
   robot.SetCommand(0.0, 0.0);
   robot.Step();
   EXPECT_LT((robot.TruePose().p - target.p).norm(), 1e-3);

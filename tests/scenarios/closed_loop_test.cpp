@@ -19,6 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 /// A short closed loop: the paper's triangle, a 0.6 m drive, the default sensor.
@@ -101,12 +102,12 @@ TEST(ClosedLoopTest, BadKeysAndValuesPointAtTheLine) {
               StartsWith("x.yaml:11: localization.fusion: 'magic' is not one of ekf"));
   EXPECT_THAT(LoadError(std::string(kClosedLoop) + "localization:\n  max_inv_abs_d: -3\n"),
               StartsWith("x.yaml:11: localization.max_inv_abs_d: -3 is out of range"));
-  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "localization:\n  bearing_noise_std_deg: 90\n"),
-              StartsWith("x.yaml:11: localization.bearing_noise_std_deg: 90 is out of range"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "localization:\n  bearing_noise_std_deg: 181\n"),
+              StartsWith("x.yaml:11: localization.bearing_noise_std_deg: 181 is out of range"));
   EXPECT_THAT(LoadError(std::string(kClosedLoop) + "kidnap: {t_s: 1, x: 9, y: 0}\n"),
               StartsWith("x.yaml:10: kidnap: (9, 0) is outside the arena"));
-  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "kidnap: {t_s: 5, x: 0, y: 0}\n"),
-              HasSubstr("kidnap.t_s: 5 is out of range (0, 2)"));
+  EXPECT_THAT(LoadError(std::string(kClosedLoop) + "kidnap: {t_s: -1, x: 0, y: 0}\n"),
+              HasSubstr("kidnap.t_s: -1 is out of range (0, 1000000]"));
   EXPECT_THAT(LoadError(kClosedLoop, {ParseOverride("sensor.enabled=false"),
                                       ParseOverride("expect.fix_position_rmse_m=0.1")}),
               HasSubstr("expect.fix_position_rmse_m: needs a sensor: section"));
@@ -186,6 +187,175 @@ TEST_F(ClosedLoopRunTest, KidnapMovesTheTruthNotTheOdometry) {
   ASSERT_FALSE(j["kidnap_recovery_s"].is_null()) << "recovered before the end";
   EXPECT_LT(j["kidnap_recovery_s"].get<double>(), 1.0);
   EXPECT_GE(j["reinitializations"].get<long>(), 1);
+}
+
+/// The failures of a run as one text, for messages.
+std::string FailureText(const RunSummary& summary) {
+  std::string text;
+  for (const std::string& f : summary.failures) text += f + "\n";
+  return text;
+}
+
+TEST_F(ClosedLoopRunTest, HealthyRunReportsEveryBeaconAndPasses) {
+  const Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  const RunSummary summary = RunScenario(s);
+  EXPECT_TRUE(summary.pass) << FailureText(summary);
+  const nlohmann::json j = summary.ToJson();
+  // 2 s at 10 rev/s: revolutions begin at t = 0, 0.1, ..., 2.0; every beacon in the open.
+  EXPECT_EQ(j["revolutions_evaluated"], 21);
+  ASSERT_EQ(j["beacons"].size(), 3u);
+  long predicted = 0;
+  for (const nlohmann::json& b : j["beacons"]) {
+    predicted += b["passes_predicted"].get<long>();
+    EXPECT_GE(b["detections"].get<long>(), 19) << b;
+    EXPECT_LE(b["passes_predicted"].get<long>(), 20) << b;
+    EXPECT_LT(b["first_seen_t_s"].get<double>(), 0.1) << "seen in the first revolution";
+    EXPECT_GT(b["last_seen_t_s"].get<double>(), 1.9) << "and in the last";
+    for (const char* cause :
+         {"occluded", "out_of_range", "beam_above_top", "too_narrow", "missed"}) {
+      EXPECT_EQ(b["passes_lost"][cause], 0) << cause;
+    }
+    EXPECT_TRUE(b["occluded_by"].empty());
+  }
+  EXPECT_EQ(j["passes_predicted"], predicted);
+  // Each pass after the first two of the first revolution has two fresh others.
+  EXPECT_GE(j["fixes_predicted"].get<long>(), predicted - 2);
+  EXPECT_DOUBLE_EQ(j["fixes_expected"].get<double>(), j["fixes_predicted"].get<double>());
+  EXPECT_EQ(j["fixes_required"].get<long>(),
+            static_cast<long>(std::ceil(0.5 * j["fixes_expected"].get<double>())));
+  EXPECT_GE(j["fixes_accepted"].get<long>(), j["fixes_required"].get<long>());
+}
+
+TEST_F(ClosedLoopRunTest, BeaconsBehindTheWallsFailNamingTheWalls) {
+  // A 1.2 m arena, the beacons 1.5 m out: the 0.25 m beam hits the 0.3 m walls.
+  Scenario s = LoadScenarioString(
+      "duration_s: 1\narena: {size_m: [1.2, 1.2]}\nbeacons:\n"
+      "  - {id: 1, position: [0.0, 1.5]}\n  - {id: 2, position: [-1.3, -0.75]}\n"
+      "  - {id: 3, position: [1.3, -0.75]}\n"
+      "robot: {start: {x: -0.1, y: 0.0, theta_deg: 0}}\n"
+      "controller: {waypoints: [[0.1, 0.0]], feedback: estimate}\nsensor: {rotation_hz: 10}\n",
+      "x.yaml");
+  const RunSummary summary = RunScenario(s);
+  EXPECT_FALSE(summary.pass);
+  EXPECT_EQ(summary.estimate_source, "none") << "never initialized: not the ekf's estimate";
+  const std::string text = FailureText(summary);
+  EXPECT_THAT(text, HasSubstr("estimate_initialized false"));
+  EXPECT_THAT(text, HasSubstr("fixes_accepted 0 < 1: at least 1 fix, while no fix is expected "
+                              "from the beacon layout and sensor settings"));
+  EXPECT_THAT(text,
+              HasSubstr("no beacon seen: the beam at 0.25 m is below the wall tops at 0.3 m"));
+  const nlohmann::json j = summary.ToJson();
+  EXPECT_EQ(j["revolutions_evaluated"], 11);
+  EXPECT_EQ(j["beacons"][0]["passes_lost"]["occluded"], 11);
+  EXPECT_EQ(j["beacons"][0]["occluded_by"]["wall"], 11);
+  EXPECT_TRUE(j["beacons"][0]["first_seen_t_s"].is_null());
+  // With one beacon inside, the two others are named one by one.
+  s.beacons[0].p_W = {0.0, 0.5};
+  const std::string one_in = FailureText(RunScenario(s));
+  EXPECT_THAT(one_in, HasSubstr("beacon 2 never seen: the beam at 0.25 m is below the wall tops "
+                                "at 0.3 m"));
+  EXPECT_THAT(one_in, HasSubstr("beacon 3 never seen: "));
+  EXPECT_THAT(one_in, Not(HasSubstr("beacon 1 never seen")));
+}
+
+TEST_F(ClosedLoopRunTest, AnOccludingPillarIsNamed) {
+  // Pillar 0 stands between the path and beacon 1 for the whole run: no triplet, no fix.
+  Scenario s = LoadScenarioString(
+      std::string(kClosedLoop) +
+          "arena: {obstacles: [{type: cylinder, position: [0.0, 0.6], radius_m: 0.3, "
+          "height_m: 0.5}]}\n",
+      "x.yaml");
+  s.duration_s = 1.0;
+  const RunSummary summary = RunScenario(s);
+  EXPECT_FALSE(summary.pass);
+  EXPECT_THAT(FailureText(summary),
+              HasSubstr("beacon 1 never seen: hidden behind obstacle 0 (the beam at 0.25 m is "
+                        "below its top at 0.5 m)"));
+  EXPECT_GT(summary.ToJson()["beacons"][0]["occluded_by"]["obstacle 0"].get<long>(), 0);
+}
+
+TEST_F(ClosedLoopRunTest, ACoarseRayGridFailsNamingTheRayStep) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.duration_s = 1.0;
+  s.sensor->rays_per_rev = 8;
+  const RunSummary summary = RunScenario(s);
+  EXPECT_FALSE(summary.pass);
+  EXPECT_THAT(FailureText(summary),
+              HasSubstr("no beacon seen: rays_per_rev 8 leaves 0.785 rad between rays, a beacon "
+                        "subtends at most 0.0"));
+  EXPECT_EQ(summary.ToJson()["fixes_predicted"], 0);
+}
+
+TEST_F(ClosedLoopRunTest, AShortRangeFailsNamingTheDistance) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.duration_s = 1.0;
+  s.sensor->max_range_m = 0.1;
+  const RunSummary summary = RunScenario(s);
+  EXPECT_FALSE(summary.pass);
+  EXPECT_THAT(FailureText(summary), HasSubstr("no beacon seen: the nearest is "));
+  EXPECT_THAT(FailureText(summary), HasSubstr(" m away, beyond max_range_m 0.1"));
+}
+
+TEST_F(ClosedLoopRunTest, EveryPassMissedFails) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.duration_s = 1.0;
+  s.sensor->miss_probability = 1.0;
+  const RunSummary summary = RunScenario(s);
+  EXPECT_FALSE(summary.pass);
+  EXPECT_THAT(FailureText(summary), HasSubstr("no beacon seen: every pass missed "
+                                              "(miss_probability 1)"));
+  const nlohmann::json j = summary.ToJson();
+  long missed = 0;
+  for (const nlohmann::json& b : j["beacons"]) missed += b["passes_lost"]["missed"].get<long>();
+  EXPECT_EQ(missed, j["detections_missed"].get<long>());
+  EXPECT_GT(missed, 20);
+  EXPECT_DOUBLE_EQ(j["fixes_expected"].get<double>(), 0.0);
+  EXPECT_EQ(j["fixes_required"], 1) << "at least one fix by default";
+}
+
+TEST_F(ClosedLoopRunTest, MinFixesAcceptedOverridesTheDefaultAndZeroDisablesIt) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.duration_s = 1.0;
+  s.sensor->miss_probability = 1.0;
+  s.localization.initial_pose_known = true;  // initialized without a fix
+  const RunSummary by_default = RunScenario(s);
+  EXPECT_FALSE(by_default.pass);
+  EXPECT_THAT(FailureText(by_default), HasSubstr("fixes_accepted 0 < 1: "));
+  EXPECT_THAT(FailureText(by_default), Not(HasSubstr("estimate_initialized")));
+  s.expect.min_fixes_accepted = 0.0;
+  const RunSummary disabled = RunScenario(s);
+  EXPECT_TRUE(disabled.pass) << FailureText(disabled);
+  EXPECT_EQ(disabled.ToJson()["fixes_required"], 0);
+  // Above what the run gives: the plain criterion line.
+  s.sensor->miss_probability = 0.0;
+  s.expect.min_fixes_accepted = 1000.0;
+  const RunSummary strict = RunScenario(s);
+  EXPECT_FALSE(strict.pass);
+  EXPECT_THAT(FailureText(strict), HasSubstr("fixes_accepted "));
+  EXPECT_THAT(FailureText(strict), HasSubstr(" < 1000"));
+}
+
+TEST_F(ClosedLoopRunTest, MissProbabilityScalesTheExpectedFixes) {
+  Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
+  s.sensor->miss_probability = 0.5;
+  const RunSummary summary = RunScenario(s);
+  const nlohmann::json j = summary.ToJson();
+  const double predicted = j["fixes_predicted"].get<double>();
+  const double expected = j["fixes_expected"].get<double>();
+  // A pass is reported with probability 1/2, and each of the two other beacons has 2 or 3
+  // passes in the 0.25 s window at 10 rev/s, at least one reported with probability 3/4 or
+  // more: between (1/2) (3/4)^2 and 1/2 of the predicted fixes.
+  EXPECT_LE(expected, 0.5 * predicted);
+  EXPECT_GE(expected, 0.5 * 0.75 * 0.75 * predicted);
+  EXPECT_TRUE(summary.pass) << FailureText(summary);
+  // A lossy sensor is not a failure: 80 % of the passes missed in 3 s leave 3 fixes expected,
+  // give or take 1.7: the default minimum comes down to 1.
+  s.sensor->miss_probability = 0.8;
+  s.duration_s = 3.0;
+  const RunSummary lossy = RunScenario(s);
+  EXPECT_TRUE(lossy.pass) << FailureText(lossy);
+  EXPECT_EQ(lossy.ToJson()["fixes_required"], 1);
+  EXPECT_GT(lossy.ToJson()["fixes_expected_std"].get<double>(), 1.0);
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "cli_support.hpp"
+#include "robot/robot.hpp"
+#include "scenarios/physics_watchdog.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/scenario_loader.hpp"
 #include "scenarios/seeds.hpp"
@@ -247,6 +249,147 @@ TEST_F(RunnerTest, StopFlagEndsTheRunAtTheNextStepAndKeepsTheEarlierFiles) {
   options.out_dir = dir_ / "never";
   EXPECT_THROW(RunScenario(ShortDefault(), options), RunInterrupted);
   EXPECT_FALSE(fs::exists(dir_ / "never"));
+}
+
+/// Carries the robot at step 100 to x = 1.99 m, its chassis front and wheels 4 to 6.5 cm into
+/// the +x wall: an impossible kidnap the loader's checks could not see. Bullet then pushes the
+/// bodies out of the wall, much faster than any wheel drives them.
+class IntoTheWall : public RunObserver {
+ public:
+  void OnStep(RunState& state) override {
+    if (state.step != 100) return;
+    Pose2 X_WB;
+    X_WB.p = {1.99, -1.0};
+    state.robot.Teleport(X_WB);
+    state.X_WB_true = state.robot.TruePose();
+  }
+};
+
+TEST_F(RunnerTest, WatchdogStopsAFlungRobotAndKeepsTheFilesSoFar) {
+  IntoTheWall into_the_wall;
+  RunOptions options;
+  options.out_dir = dir_;
+  options.observers = {&into_the_wall};
+  options.extra_files = {{"scenario.yaml", "name: x\n"}};
+  const Scenario s = ShortDefault(2.0);
+  const RunSummary summary = RunScenario(s, options);
+  ASSERT_TRUE(summary.watchdog);
+  EXPECT_FALSE(summary.pass);
+  EXPECT_GT(summary.watchdog->t_s, 0.1);
+  EXPECT_LT(summary.watchdog->t_s, 0.5) << "caught soon after the teleport";
+  EXPECT_LT(summary.steps, StepCount(s)) << "the run stopped there";
+  EXPECT_DOUBLE_EQ(summary.sim_time_s, summary.watchdog->t_s);
+  ASSERT_FALSE(summary.failures.empty());
+  EXPECT_THAT(summary.failures[0], ::testing::StartsWith("watchdog: stopped at t = "));
+  EXPECT_THAT(summary.failures[0], HasSubstr("the chassis "));
+
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(dir_ / "summary.json"));
+  EXPECT_EQ(j["pass"], false);
+  EXPECT_DOUBLE_EQ(j["watchdog"]["t_s"].get<double>(), summary.watchdog->t_s);
+  EXPECT_EQ(j["watchdog"]["cause"], summary.watchdog->cause);
+  EXPECT_EQ(ReadAll(dir_ / "scenario.yaml"), "name: x\n");
+  // Every row up to the step that went wrong, that step's row last.
+  std::istringstream csv(ReadAll(dir_ / "trajectory.csv"));
+  std::string line, last;
+  std::int64_t rows = -1;  // the header
+  while (std::getline(csv, line)) {
+    last = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, summary.samples);
+  EXPECT_DOUBLE_EQ(std::stod(last.substr(0, last.find(','))), summary.watchdog->t_s);
+}
+
+TEST_F(RunnerTest, NormalRunsHaveNoWatchdogEntry) {
+  const RunSummary summary = RunScenario(ShortDefault(1.0));
+  EXPECT_FALSE(summary.watchdog);
+  EXPECT_TRUE(summary.ToJson()["watchdog"].is_null());
+}
+
+TEST_F(RunnerTest, ShippedScenariosWithoutASensorNeverTripTheWatchdog) {
+  // The sensor scenarios are run whole, and must pass, by scenarios_scenario_files; these two
+  // drive the longest and fastest routes without one (their first 20 s).
+  for (const char* file : {"scenarios/figure_eight.yaml", "scenarios/obstacle_course.yaml"}) {
+    Scenario s = LoadScenarioFile(fs::path(TOTALSIM_SOURCE_DIR) / file);
+    s.duration_s = 20.0;
+    s.expect = {};
+    s.render = {};
+    const RunSummary summary = RunScenario(s);
+    EXPECT_FALSE(summary.watchdog) << file << ": " << summary.watchdog->cause;
+    EXPECT_TRUE(summary.pass) << file;
+    // The true path and the odometry's agree to the wheels' slip on the turns (measured 3.6 %
+    // over the figure eight's 60 s).
+    EXPECT_NEAR(summary.distance_travelled_m, summary.odometry_distance_m,
+                0.05 * summary.odometry_distance_m)
+        << file;
+  }
+}
+
+TEST(PhysicsWatchdogSimTest, DrivingFlatOutAtTheWheelLimitStaysWithinTheMargin) {
+  // The default robot commanded far beyond its wheels: saturated at 20 rad/s, 1 m/s.
+  Scenario s;
+  s.controller.waypoints_W = {{0.0, 0.0}};
+  sim::World world(s.physics, s.arena, s.beacons);
+  Pose2 start;
+  start.p = {-1.7, 0.0};
+  robot::Robot robot(world, s.robot, start, 1);
+  PhysicsWatchdog watchdog(s);
+  watchdog.Reset(0.0, robot.TruePose());
+  for (int k = 0; k < 2500; ++k) {
+    robot.SetCommand(10.0, 0.0);
+    robot.Step();
+    ASSERT_FALSE(watchdog.Check(world.time_s(), robot.TruePose(), robot.body().TiltRad(), false))
+        << watchdog.trip()->cause;
+  }
+  const double wheel_limit = s.robot.max_wheel_speed_rad_s * s.robot.wheel_radius_m;
+  // Measured 1.0002 times the wheel limit over 10 ms windows and a tilt of 0.0013 deg: far
+  // inside both bounds (kSpeedMargin 1.5, kMaxTiltRad 45 deg).
+  EXPECT_GT(watchdog.peak_speed_m_s(), 0.95 * wheel_limit);
+  EXPECT_LT(watchdog.peak_speed_m_s(), 1.02 * wheel_limit);
+  EXPECT_LT(watchdog.peak_tilt_rad(), DegToRad(1.0));
+}
+
+/// Spins the wheels of a robot that cannot grip, or lets it drive.
+TEST_F(RunnerTest, DistanceTravelledIsTheTruePathTheOdometrysIsApart) {
+  Scenario s = ShortDefault(2.0);
+  const RunSummary rolling = RunScenario(s);
+  // Driving on friction 1: both near the 0.3 m/s cruise for most of 2 s, and they agree to the
+  // rolling-radius loss (0.5 %, tests/sim/diff_drive_body_test.cpp) plus the turn's scrub.
+  EXPECT_GT(rolling.distance_travelled_m, 0.4);
+  EXPECT_NEAR(rolling.distance_travelled_m, rolling.odometry_distance_m,
+              0.02 * rolling.odometry_distance_m);
+  s.robot.wheel_friction = 0.0;
+  const RunSummary spinning = RunScenario(s);
+  // The wheels spin in place: the odometry rolls on, the robot stays within a millimetre or so.
+  EXPECT_LT(spinning.distance_travelled_m, 0.01);
+  EXPECT_GT(spinning.odometry_distance_m, 0.4);
+  const nlohmann::json j = spinning.ToJson();
+  EXPECT_EQ(j["distance_travelled_m"].get<double>(), spinning.distance_travelled_m);
+  EXPECT_EQ(j["odometry_distance_m"].get<double>(), spinning.odometry_distance_m);
+}
+
+/// Carries a robot standing still 1 m away at step 500.
+class CarryAway : public RunObserver {
+ public:
+  void OnStep(RunState& state) override {
+    if (state.step != 500) return;
+    Pose2 X_WB = state.X_WB_true;
+    X_WB.p.x() += 1.0;
+    state.robot.Teleport(X_WB);
+    state.X_WB_true = state.robot.TruePose();
+  }
+};
+
+TEST_F(RunnerTest, ATeleportIsNeitherTravelNorSpeed) {
+  Scenario s = ShortDefault(1.0);
+  s.controller.waypoints_W = {s.start_W.p};  // reached at once: the robot stands still
+  CarryAway carry;
+  RunOptions options;
+  options.observers = {&carry};
+  const RunSummary summary = RunScenario(s, options);
+  EXPECT_FALSE(summary.watchdog) << summary.watchdog->cause;
+  EXPECT_NEAR(summary.final_waypoint_error_m, 1.0, 0.01) << "it was carried";
+  EXPECT_LT(summary.distance_travelled_m, 0.01) << "but did not travel";
 }
 
 TEST(RunOutputTest, TemporaryNamesAndStaleRemoval) {

@@ -309,6 +309,30 @@ TEST_F(BeaconSensorTest, MissProbabilityDropsPasses) {
   EXPECT_NEAR(reported, 150, 5.0 * std::sqrt(75.0));
 }
 
+TEST_F(BeaconSensorTest, MissedPassesNameTheirBeacon) {
+  SensorParams params = Exact();
+  params.miss_probability = 0.5;
+  BeaconSensor sensor(params, 7);
+  std::map<int, int> missed;
+  std::map<int, int> reported;
+  const auto steps = static_cast<std::int64_t>(std::llround(2.0 / kStepS));
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    for (const BeaconDetection& d : sensor.Update(world_, static_cast<double>(k) * kStepS, X_WB_)) {
+      ++reported[d.beacon_id];
+    }
+    for (int id : sensor.missed_beacon_ids()) ++missed[id];
+  }
+  // Every completed pass is either reported or missed, and both lists name the beacon: 20 passes
+  // of each of the three beacons in 2 s at 10 Hz.
+  int total_missed = 0;
+  for (int id : {10, 11, 12}) {
+    EXPECT_EQ(missed[id] + reported[id], 20) << id;
+    total_missed += missed[id];
+  }
+  EXPECT_EQ(total_missed, sensor.passes_missed());
+  EXPECT_GT(total_missed, 0);
+}
+
 TEST_F(BeaconSensorTest, DetectionTimesLieInTheirPassAndIncrease) {
   SensorParams params = Exact();
   BeaconSensor sensor(params, 1);

@@ -154,6 +154,42 @@ TEST_F(DiffDriveBodyTest, TeleportMovesStopsAndKeepsWheelAngles) {
   EXPECT_GT(moved.dot(Eigen::Vector2d(std::cos(-2.0), std::sin(-2.0))), 0.2);
 }
 
+TEST(DiffDriveBodyTiltTest, LevelOnTheFloorPitchedWithTheWheelsOnAStep) {
+  // A 1.5 cm high slab from x = 1 m on: the wheels climb it first, the caster 0.195 m later.
+  ArenaConfig arena = testing::LargeArena();
+  ObstacleConfig slab;
+  slab.type = ObstacleConfig::Type::kBox;
+  slab.p_W = {2.0, 0.0};
+  slab.size_m = {2.0, 2.0};
+  slab.height_m = 0.015;
+  arena.obstacles.push_back(slab);
+  World world(PhysicsParams{}, arena, testing::ThreeBeacons());
+  const DiffDriveBodyConfig config;
+  DiffDriveBody& body = world.AddDiffDriveBody(config, Pose2{});
+  for (int i = 0; i < 200; ++i) world.Step();
+  EXPECT_LT(body.TiltRad(), DegToRad(0.01)) << "standing level on the floor";
+  // With the wheel centres 1.5 cm higher than level and the caster on the floor: the vector from
+  // the caster centre to the wheel centre, (0.195, 0.02) m in the chassis frame (axle 0.075 m
+  // ahead of the chassis centre, caster radius 0.03 m at the rear end, wheel centres 1 cm and
+  // caster centre 3 cm below the chassis centre), rises by 0.02 + 0.015 m: the pitch is
+  // asin(0.035 / |v|) - atan(0.02 / 0.195).
+  const double v = std::hypot(0.195, 0.02);
+  const double expected = std::asin(0.035 / v) - std::atan(0.02 / 0.195);
+  body.SetWheelSpeeds(8.0, 8.0);
+  double tilt_on_step = -1.0;
+  for (int i = 0; i < 5000 && tilt_on_step < 0.0; ++i) {
+    world.Step();
+    // TiltRad agrees with the 3-D pose's z axis.
+    const double z_z = body.TruePose3d().linear()(2, 2);
+    ASSERT_NEAR(std::cos(body.TiltRad()), z_z, 1e-6);
+    // Axle 0.1 m past the edge: wheels on top, the caster still 0.095 m before it.
+    if (body.TruePose().p.x() > 1.1) tilt_on_step = body.TiltRad();
+  }
+  // Slack: the contacts settle 0.25 mm into the solids (tests above), 0.1 deg of pitch.
+  EXPECT_NEAR(tilt_on_step, expected, DegToRad(0.2))
+      << "expected " << RadToDeg(expected) << " deg, got " << RadToDeg(tilt_on_step);
+}
+
 TEST_F(DiffDriveBodyTest, RejectsBadConfigAndCommands) {
   DiffDriveBodyConfig bad;
   bad.wheel_radius_m = 0.0;
