@@ -1,5 +1,6 @@
 #include "scenarios/sweep.hpp"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -250,7 +251,20 @@ std::optional<std::string> FindOnPath(const std::string& program) {
   return std::nullopt;
 }
 
-/// Runs `gnuplot plots.gp` in dir; returns an empty string on success, else why not.
+/// The first lines of a tool's log, joined into one line for a message.
+std::string LogExcerpt(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary);
+  std::string line, excerpt;
+  for (int n = 0; n < 5 && std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    excerpt += excerpt.empty() ? "" : " | ";
+    excerpt += line.substr(0, 200);
+  }
+  return excerpt;
+}
+
+/// Runs `gnuplot plots.gp` in dir, its output to dir/gnuplot.log (quiet unless it fails);
+/// returns an empty string on success, else why not, with the start of its messages.
 std::string RunGnuplot(const fs::path& dir) {
   const std::optional<std::string> gnuplot = FindOnPath("gnuplot");
   if (!gnuplot) return "gnuplot not found on PATH: plots skipped (script kept in plots/)";
@@ -261,6 +275,8 @@ std::string RunGnuplot(const fs::path& dir) {
     // the plots take a second or two, then the sweep returns.
     ::setpgid(0, 0);
     if (::chdir(dir.c_str()) != 0) ::_exit(127);
+    const int log = ::open("gnuplot.log", O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (log < 0 || ::dup2(log, STDOUT_FILENO) < 0 || ::dup2(log, STDERR_FILENO) < 0) ::_exit(127);
     ::execl(gnuplot->c_str(), "gnuplot", "plots.gp", static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -269,8 +285,10 @@ std::string RunGnuplot(const fs::path& dir) {
     if (errno != EINTR) return "cannot wait for gnuplot: plots may be incomplete";
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string excerpt = LogExcerpt(dir / "gnuplot.log");
     return "gnuplot failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-           "): plots may be incomplete";
+           "): plots may be incomplete; see " + (dir / "gnuplot.log").string() +
+           (excerpt.empty() ? "" : ": " + excerpt);
   }
   return "";
 }
@@ -371,6 +389,23 @@ void CheckRunMatches(const json& run, const SweepRun& expected, const std::strin
   } catch (const json::exception& e) {
     throw SweepError(source + ": malformed run file: " + e.what());
   }
+}
+
+/// Without a sweep.json, dir holds no sweep: a file there that a sweep writes (tables, plots/,
+/// runs/<id>.json) is someone else's, and would be replaced. Throws SweepError naming it.
+void RefuseForeignSweepFiles(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<fs::path> found;
+  for (const char* name : {"results.csv", "timing.csv", "summary.csv", "plots"})
+    if (fs::exists(fs::symlink_status(dir / name, ec))) found.push_back(dir / name);
+  for (const auto& [id, path] : FinishedRuns(dir)) {
+    found.push_back(path);
+    break;
+  }
+  if (found.empty()) return;
+  throw SweepError("--out " + dir.string() + ": " + found.front().string() +
+                   " was not written by totalsim sweep (no sweep.json in " + dir.string() +
+                   ") and would be replaced: choose another --out, or move the file away");
 }
 
 SweepDefinition ReadDefinition(const fs::path& dir) {
@@ -612,7 +647,7 @@ SweepResult RunSweep(const SweepOptions& options) {
   }
   Scenario base;
   try {
-    base = LoadScenarioString(yaml, def.scenario_file, base_overrides);
+    base = LoadScenarioString(yaml, def.scenario_file, base_overrides, {.render = false});
   } catch (const ScenarioError& e) {
     throw SweepError(e.what());
   }
@@ -624,7 +659,7 @@ SweepResult RunSweep(const SweepOptions& options) {
       std::vector<Override> overrides = base_overrides;
       overrides.push_back({p.key, v});
       try {
-        LoadScenarioString(yaml, def.scenario_file, overrides);
+        LoadScenarioString(yaml, def.scenario_file, overrides, {.render = false});
       } catch (const ScenarioError& e) {
         throw SweepError("--param " + p.key + "=" + v + ": " + e.what());
       }
@@ -641,7 +676,7 @@ SweepResult RunSweep(const SweepOptions& options) {
       combination += " --param " + def.params[p].key + "=" + run.values[p];
     }
     try {
-      scenarios[c] = LoadScenarioString(yaml, def.scenario_file, overrides);
+      scenarios[c] = LoadScenarioString(yaml, def.scenario_file, overrides, {.render = false});
     } catch (const ScenarioError& e) {
       throw SweepError("combination" + combination + ": " + e.what());
     }
@@ -682,6 +717,7 @@ SweepResult RunSweep(const SweepOptions& options) {
       WriteAtomically(def_path, def.ToJson().dump(2) + "\n");
     }
   } else {
+    RefuseForeignSweepFiles(dir);
     WriteAtomically(def_path, def.ToJson().dump(2) + "\n");
   }
 
@@ -692,7 +728,20 @@ SweepResult RunSweep(const SweepOptions& options) {
   for (const SweepRun& run : runs) {
     if (options.shard && !options.shard->Owns(run.run_id)) continue;
     ++result.owned;
-    if (finished.count(run.run_id)) {
+    const auto found = finished.find(run.run_id);
+    bool done_before = found != finished.end();
+    if (done_before) {
+      // Written atomically, so damage came from outside (a full disk's empty file, an edit):
+      // such a run is unfinished and runs again, its file then replaced.
+      const json j = json::parse(ReadFileOrThrow(found->second), nullptr, false);
+      if (j.is_discarded() || !j.is_object() || !j.contains("summary")) {
+        done_before = false;
+        result.notes.push_back(found->second.string() +
+                               " is empty or damaged (not a finished run's JSON): run " +
+                               std::to_string(run.run_id) + " runs again");
+      }
+    }
+    if (done_before) {
       ++result.skipped;
     } else {
       todo.push_back(&run);
@@ -826,7 +875,13 @@ MergeResult MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out_d
 
   std::vector<json> run_jsons;
   for (const auto& [id, path] : all) {
-    json j = ReadJsonFile(path);
+    json j;
+    try {
+      j = ReadJsonFile(path);
+    } catch (const SweepError& e) {
+      throw SweepError(std::string(e.what()) +
+                       "; run the sweep command of its shard again: it re-runs a damaged run");
+    }
     CheckRunMatches(j, runs[static_cast<std::size_t>(id)], path.string());
     run_jsons.push_back(std::move(j));
   }
@@ -838,6 +893,7 @@ MergeResult MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out_d
     if (!ReadDefinition(out_dir).SameSweep(def))
       throw SweepError(out_def.string() + " describes a different sweep than the inputs");
   } else {
+    RefuseForeignSweepFiles(out_dir);
     WriteAtomically(out_def, def.ToJson().dump(2) + "\n");
   }
   result.plot_note = WriteTables(def, std::move(run_jsons), out_dir, plots);

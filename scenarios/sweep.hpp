@@ -118,6 +118,8 @@ struct SweepResult {
   bool interrupted = false;     ///< stop was set before the runs and tables were done
   bool tables_written = false;  ///< results.csv etc. written (unsharded and complete)
   std::string plot_note;        ///< why plots were skipped, if they were
+  /// One line each: what the sweep found and did about it (a damaged runs/<id>.json run again).
+  std::vector<std::string> notes;
   double wall_time_s = 0.0;
 };
 

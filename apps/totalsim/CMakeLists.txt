@@ -6,7 +6,7 @@ target_link_libraries(totalsim_triangulate_rows PUBLIC totalsim_localization
                                                 PRIVATE totalsim_warnings)
 
 add_executable(totalsim main.cpp triangulate_command.cpp run_command.cpp errormap_command.cpp
-                        render_command.cpp render_observer.cpp)
+                        render_command.cpp render_observer.cpp progress.cpp)
 target_include_directories(totalsim PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(totalsim PRIVATE totalsim_triangulate_rows totalsim_localization
                                        totalsim_scenarios CLI11::CLI11 totalsim_warnings)

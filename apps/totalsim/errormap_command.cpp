@@ -16,7 +16,9 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -24,6 +26,8 @@
 #include <vector>
 
 #include "apps/totalsim/command.hpp"
+#include "apps/totalsim/progress.hpp"
+#include "scenarios/run_output.hpp"
 #include "localization/error_map.hpp"
 #include "localization/geometry.hpp"
 #include "localization/total.hpp"
@@ -83,15 +87,20 @@ OUTPUT (in --out DIR, created if needed; each file written to a temporary name, 
                             inv_abs_d; one column per case
   gnuplot/                  the generated scripts and their data (rerun: gnuplot FILE.gp)
   report.md, report.json    per case: Spearman rank correlation of mean 1/|D| with pos_std
-                            (and pos_rms) over the grid, ok fractions, ranges, timings
+                            (and pos_rms) over the grid, ok fractions, ranges, timings; report.json
+                            also lists "files", every file this errormap writes
   <case> is <beacons>_sigma<S>deg, <beacons>_ticks<N> or <beacons>_sigma<S>deg_ticks<N>;
   <beacons> is config1, config2, or custom<k> for the k-th numeric --beacons.
   PNGs need gnuplot (Debian: gnuplot-nox) on PATH; without it the CSVs and the report are
   written, stderr says the PNGs were skipped, and the exit status is still 0.
 
 EXIT STATUS
-  0  done   1  gnuplot failed on a script (its log is named)   2  usage error or bad value
-  (the message names the option and its allowed range) or DIR not writable
+  0  done   1  gnuplot failed on a script (its log is named, its first lines shown)
+  2  usage error or bad value (the message names the option and its allowed range), DIR not
+     writable, or DIR holding a file errormap would replace but did not write (report.json
+     lists the files of the errormap that wrote them)
+  A job expected to take more than a minute prints an estimate first (stderr); a bar is drawn
+  on a terminal.
 
 EXAMPLES
   totalsim errormap --out fig5                      the whole of Fig. 5 (4 cases)
@@ -575,34 +584,33 @@ std::vector<fs::path> RunGnuplot(const std::string& gnuplot, const std::vector<f
   return failed;
 }
 
-/// A one-line progress bar on stderr, only when it is a terminal.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::size_t total) : total_(total), enabled_(::isatty(STDERR_FILENO)) {}
-  void Update(std::size_t done, const std::string& what) {
-    if (!enabled_ || total_ == 0) return;
-    constexpr int kWidth = 40;
-    const double fraction = std::min(1.0, static_cast<double>(done) / static_cast<double>(total_));
-    const int filled = static_cast<int>(fraction * kWidth);
-    std::fprintf(stderr, "\r%s [%s%s] %3d%% %s   ", kPrefix, std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, '.').c_str(), static_cast<int>(100 * fraction),
-                 what.c_str());
-    std::fflush(stderr);
+/// Every file an errormap of these cases writes into its directory, relative to it.
+std::set<std::string> ErrormapFiles(const std::vector<Case>& cases, bool plots) {
+  std::set<std::string> files = {"report.md", "report.json"};
+  for (const Case& c : cases) files.insert(c.stem + ".csv");
+  if (!plots) return files;
+  const auto script = [&files](const std::string& stem) {
+    for (const char* ext : {".gp", ".log"}) files.insert("gnuplot/" + stem + ext);
+  };
+  for (const Case& c : cases) {
+    files.insert("gnuplot/" + c.stem + ".dat");
+    script(c.stem);
+    for (const MapKind& m : kMaps) {
+      for (const char* kind : {"_eq.png", "_log.png"}) files.insert(c.stem + "_" + m.tag + kind);
+    }
   }
-  void Finish() {
-    if (enabled_) std::fprintf(stderr, "\r%*s\r", 100, "");
+  for (const char* fig : {"fig5_eq", "fig5_log"}) {
+    files.insert(std::string(fig) + ".png");
+    script(fig);
   }
-
- private:
-  std::size_t total_;
-  bool enabled_;
-};
+  return files;
+}
 
 std::string JsonNumber(double v) { return std::isfinite(v) ? Number(v) : "null"; }
 
 void WriteReports(const fs::path& dir, const std::vector<CaseResult>& results,
                   double compute_seconds, double cpu_seconds, std::size_t triangulations,
-                  unsigned threads) {
+                  unsigned threads, const std::set<std::string>& files) {
   std::ostringstream md;
   md << "# totalsim errormap report\n\n"
      << "Spearman rank correlation, over the grid points with finite statistics, between the\n"
@@ -618,7 +626,8 @@ void WriteReports(const fs::path& dir, const std::vector<CaseResult>& results,
         "time (s) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream js;
-  js << "{\n  \"compute_seconds\": " << Number(compute_seconds)
+  js << "{\n  \"files\": " << nlohmann::json(files).dump()
+     << ",\n  \"compute_seconds\": " << Number(compute_seconds)
      << ",\n  \"compute_cpu_seconds\": " << Number(cpu_seconds)
      << ",\n  \"triangulations\": " << triangulations << ",\n  \"threads\": " << threads
      << ",\n  \"cases\": [\n";
@@ -684,6 +693,27 @@ int Run(const Args& args) {
     return kExitUsage;
   }
   const fs::path dir = args.out_dir;
+  // The files it writes, listed in report.json: another errormap's may be replaced, nothing else.
+  const std::set<std::string> files = ErrormapFiles(cases, !args.no_plots);
+  try {
+    std::optional<std::set<std::string>> owned = scenarios::ReadManifestFiles(dir / "report.json");
+    if (owned && owned->empty()) {
+      // A report.json from before manifests: its cases' files are the errormap's own.
+      const std::string text = [&] {
+        std::ifstream in(dir / "report.json", std::ios::binary);
+        std::ostringstream all;
+        all << in.rdbuf();
+        return all.str();
+      }();
+      const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+      if (j.is_object() && j.contains("cases") && !j.contains("files")) owned = files;
+    }
+    scenarios::RefuseForeignFiles(dir, files, owned.value_or(std::set<std::string>{}),
+                                  "report.json", "totalsim errormap");
+  } catch (const scenarios::OutputError& e) {
+    std::cerr << kPrefix << ": " << e.what() << "\n";
+    return kExitUsage;
+  }
   std::error_code error;
   fs::create_directories(dir / "gnuplot", error);
   if (error) {
@@ -692,11 +722,29 @@ int Run(const Args& args) {
     return kExitUsage;
   }
 
-  std::size_t total_points = 0;
-  for (const Case& c : cases) total_points += c.options.grid.nx() * c.options.grid.ny();
-  ProgressBar bar(total_points);
+  std::size_t total_triangulations = 0;
+  for (const Case& c : cases)
+    total_triangulations += c.options.grid.nx() * c.options.grid.ny() *
+                            static_cast<std::size_t>(c.options.trials);
+  LongWork::Options progress_options;
+  progress_options.command = "errormap";
+  progress_options.bar = ::isatty(STDERR_FILENO) != 0;
+  progress_options.what = [total_triangulations](double done, double wall) {
+    char text[160];
+    std::snprintf(text, sizeof text, "for %.3g triangulations (%.3g M/s)",
+                  static_cast<double>(total_triangulations),
+                  wall > 0.0 ? done / wall * 1e-6 : 0.0);
+    return std::string(text);
+  };
+  progress_options.detail = [](double done, double total, double) {
+    char text[96];
+    std::snprintf(text, sizeof text, "%.3g / %.3g triangulations ", done, total);
+    return std::string(text);
+  };
+  progress_options.stop_hint = "Ctrl-C stops it (nothing is written before the end)";
+  LongWork bar(std::move(progress_options), static_cast<double>(total_triangulations));
+  bar.Update(0.0, 0.0);
   std::vector<CaseResult> results;
-  std::size_t points_before = 0;
   std::size_t triangulations = 0;
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
@@ -704,18 +752,21 @@ int Run(const Args& args) {
     const auto case_start = std::chrono::steady_clock::now();
     CaseResult r{c, {}, {}, {}, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0.0};
     r.map = localization::ComputeErrorMap(c.options, [&](std::size_t done, std::size_t) {
-      bar.Update(points_before + done, c.stem);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      bar.Update(static_cast<double>(triangulations) +
+                     static_cast<double>(done) * static_cast<double>(c.options.trials),
+                 wall);
     });
     r.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - case_start).count();
-    points_before += r.map.cells.size();
     triangulations += r.map.cells.size() * static_cast<std::size_t>(c.options.trials);
     results.push_back(std::move(r));
   }
   const double compute_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  bar.Finish();
+  bar.End(static_cast<double>(triangulations), compute_seconds, true);
 
   for (CaseResult& r : results) {
     for (const MapKind& m : kMaps) {
@@ -760,7 +811,7 @@ int Run(const Args& args) {
   }
   const unsigned threads = args.threads > 0 ? static_cast<unsigned>(args.threads)
                                             : std::max(1u, std::thread::hardware_concurrency());
-  WriteReports(dir, results, compute_seconds, cpu_seconds, triangulations, threads);
+  WriteReports(dir, results, compute_seconds, cpu_seconds, triangulations, threads, files);
 
   for (const CaseResult& r : results) {
     std::printf(
@@ -791,8 +842,13 @@ int Run(const Args& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - plot_start).count();
   if (!failed.empty()) {
     for (const fs::path& script : failed) {
+      const fs::path log = fs::path(script).replace_extension(".log");
+      std::ifstream in(log, std::ios::binary);
+      std::string line, excerpt;
+      for (int n = 0; n < 5 && std::getline(in, line); ++n)
+        if (!line.empty()) excerpt += (excerpt.empty() ? "" : " | ") + line.substr(0, 200);
       std::cerr << kPrefix << ": gnuplot failed on " << script.string() << " (see "
-                << fs::path(script).replace_extension(".log").string() << ")\n";
+                << log.string() << ")" << (excerpt.empty() ? "" : ": " + excerpt) << "\n";
     }
     return kExitCheckFailed;
   }

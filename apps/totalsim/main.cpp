@@ -2,6 +2,7 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "apps/totalsim/command.hpp"
@@ -20,6 +21,22 @@ int main(int argc, char** argv) {
   commands.push_back(AddRenderCommand(root));
   commands.push_back(AddSweepCommand(root));
   commands.push_back(AddMergeCommand(root));
+
+  // The first word that is not an option names the subcommand: an unknown one is named as such.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const Command& command : commands) {
+      known = known || command.app->get_name() == word;
+      names += (names.empty() ? "" : ", ") + command.app->get_name();
+    }
+    if (!known) {
+      std::cerr << "totalsim: error: unknown subcommand '" << word << "'; one of: " << names
+                << " (totalsim --help)\n";
+      return kExitUsage;
+    }
+  }
 
   try {
     root.parse(argc, argv);

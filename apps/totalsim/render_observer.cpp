@@ -59,8 +59,23 @@ PicturePlan PicturePlan::FromScenario(const scenarios::Scenario& scenario, fs::p
   plan.height = r.height;
   plan.view = r.view;
   plan.overlays = r.overlays;
+  plan.backend = r.backend;
   return plan;
 }
+
+render::ContextBackend PicturePlan::context_backend() const {
+  switch (backend) {
+    case scenarios::RenderBackend::kAuto:
+      return render::ContextBackend::kAuto;
+    case scenarios::RenderBackend::kOsmesa:
+      return render::ContextBackend::kOsmesa;
+    case scenarios::RenderBackend::kEgl:
+      return render::ContextBackend::kEgl;
+  }
+  return render::ContextBackend::kAuto;
+}
+
+void PicturePlan::CheckBackend() const { render::CreateOffscreenContext(context_backend()); }
 
 RunPictures::RunPictures(const scenarios::Scenario& scenario, PicturePlan plan)
     : scenario_(scenario), plan_(std::move(plan)), scene_(render::SceneFromScenario(scenario)) {
@@ -134,10 +149,17 @@ void RunPictures::Snapshot(double label_t_s) {
 
 void RunPictures::Draw(render::View view, const fs::path& path) {
   const auto start = std::chrono::steady_clock::now();
-  if (!renderer_) renderer_ = std::make_unique<render::Renderer>();
+  if (!renderer_) {
+    renderer_ = std::make_unique<render::Renderer>(
+        render::CreateOffscreenContext(plan_.context_backend()));
+  }
   renderer_->RenderToPng(scene_, Frame(), ToOptions(plan_, view), path.string());
   render_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   written_.push_back(path);
+}
+
+std::string RunPictures::backend_used() const {
+  return renderer_ ? render::ToString(renderer_->context().backend()) : std::string();
 }
 
 void RunPictures::SetOverlays(std::optional<double> beam_rad, double beam_length_m,
@@ -182,8 +204,27 @@ void RenderObserver::OnSample(const scenarios::RunState& state, std::vector<doub
   pictures_->SetOverlays(state.sensor_beam_rad, state.sensor_range_m, state.rejected_fixes_W);
 }
 
-void RenderObserver::OnFinish(const scenarios::RunState&, scenarios::RunSummary&) {
+void RenderObserver::OnFinish(const scenarios::RunState&, scenarios::RunSummary& summary) {
   pictures_->Finish();
+  for (std::string& name : RelativeNames()) summary.output_files.push_back(std::move(name));
+  const std::string backend = pictures_->backend_used();
+  summary.extra["render_backend"] = backend.empty() ? nlohmann::json() : nlohmann::json(backend);
+}
+
+std::vector<std::string> RenderObserver::RelativeNames() const {
+  std::vector<std::string> names;
+  if (!pictures_) return names;
+  for (const fs::path& path : pictures_->written())
+    names.push_back(path.lexically_relative(plan_.out_dir).generic_string());
+  return names;
+}
+
+std::optional<scenarios::RenderBackend> ParseRenderBackend(const std::string& name) {
+  using scenarios::RenderBackend;
+  for (const RenderBackend b : {RenderBackend::kAuto, RenderBackend::kOsmesa, RenderBackend::kEgl}) {
+    if (name == scenarios::RenderBackendName(b)) return b;
+  }
+  return std::nullopt;
 }
 
 bool FfmpegOnPath() {
@@ -209,7 +250,7 @@ void AssembleVideo(const fs::path& frames_dir, double fps, const fs::path& video
   std::snprintf(rate, sizeof rate, "%.6g", fps);
   // yuv420p needs even sizes: pad by one pixel when odd.
   const std::string command =
-      "ffmpeg -y -loglevel error -framerate " + std::string(rate) + " -i " +
+      "ffmpeg -nostdin -y -loglevel error -framerate " + std::string(rate) + " -i " +
       ShellQuote((frames_dir / "frame_%05d.png").string()) +
       " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p " +
       ShellQuote(video_path.string());

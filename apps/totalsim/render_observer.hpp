@@ -39,6 +39,13 @@ struct PicturePlan {
   int height = 960;                 ///< (px)
   scenarios::RenderView view = scenarios::RenderView::kTop;
   scenarios::RenderOverlays overlays;
+  scenarios::RenderBackend backend = scenarios::RenderBackend::kAuto;
+
+  /// The renderer's name for the plan's back end.
+  render::ContextBackend context_backend() const;
+  /// Creates (and drops) a context of the plan's back end: throws std::runtime_error naming the
+  /// Debian packages when it is not available, so a command can fail before any work.
+  void CheckBackend() const;
 
   /// The plan of a scenario's render: section, writing into out_dir.
   static PicturePlan FromScenario(const scenarios::Scenario& scenario,
@@ -80,6 +87,8 @@ class RunPictures {
   const std::vector<std::filesystem::path>& written() const { return written_; }
   /// Wall time spent rendering and writing PNGs (s).
   double render_wall_s() const { return render_wall_s_; }
+  /// The back end that drew the pictures ("osmesa", "egl"); empty before the first picture.
+  std::string backend_used() const;
 
   /// The file name of the snapshot at t_s (view: the suffix for view both, else empty).
   static std::string SnapshotName(double t_s, const std::string& view_suffix);
@@ -118,11 +127,16 @@ class RenderObserver : public scenarios::RunObserver {
   void OnSample(const scenarios::RunState& state, std::vector<double>& values) override;
   void OnFinish(const scenarios::RunState& state, scenarios::RunSummary& summary) override;
   const RunPictures* pictures() const { return pictures_.get(); }
+  /// The pictures written so far, relative to the plan's out_dir ('/' separated).
+  std::vector<std::string> RelativeNames() const;
 
  private:
   PicturePlan plan_;
   std::unique_ptr<RunPictures> pictures_;
 };
+
+/// The back end of a --backend value ("auto", "osmesa", "egl"); nullopt for any other text.
+std::optional<scenarios::RenderBackend> ParseRenderBackend(const std::string& name);
 
 /// True when `ffmpeg` is an executable file in a directory of PATH.
 bool FfmpegOnPath();

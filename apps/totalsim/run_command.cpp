@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "apps/totalsim/command.hpp"
+#include "apps/totalsim/progress.hpp"
 #include "apps/totalsim/render_observer.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/runner.hpp"
@@ -32,6 +34,7 @@ struct RunArgs {
   bool progress = false;
   bool no_progress = false;
   bool no_render = false;
+  std::string backend;
   bool frames = false;
   std::optional<double> fps;
   std::string video;
@@ -41,6 +44,11 @@ int Run(const RunArgs& args) {
   using namespace totalsim::scenarios;
   // First, so that a signal at any point after start-up is a clean stop.
   const StopOnSignals signals;
+  if (args.fps && !std::isfinite(*args.fps)) {
+    std::cerr << "totalsim run: error: --fps " << *args.fps
+              << ": not a number; expected frames per simulated second in [0.001, 1000]\n";
+    return kExitUsage;
+  }
   if (!args.video.empty() && !FfmpegOnPath()) {
     std::cerr << "totalsim run: error: --video " << args.video
               << ": ffmpeg is not on PATH (install it, or use --frames alone)\n";
@@ -55,7 +63,12 @@ int Run(const RunArgs& args) {
       overrides.push_back(ParseOverride(assignment));
     }
     scenario_text = ReadScenarioFile(args.scenario_file);
-    scenario = LoadScenarioString(scenario_text, args.scenario_file, overrides);
+    std::vector<std::string> notes;
+    scenario = LoadScenarioString(scenario_text, args.scenario_file, overrides,
+                                  {.render = !args.no_render, .notes = &notes});
+    if (!args.quiet) {
+      for (const std::string& note : notes) std::cerr << "totalsim run: note: " << note << "\n";
+    }
   } catch (const ScenarioError& e) {
     std::cerr << "totalsim run: error: " << e.what() << "\n";
     return kExitUsage;
@@ -87,8 +100,11 @@ int Run(const RunArgs& args) {
   options.stop = signals.flag();
   // Renamed into place with the run's other files: render needs both, from the same run.
   options.extra_files.emplace_back("scenario.yaml", std::move(effective_yaml));
+  options.input_files = {args.scenario_file};
   const bool terminal = ::isatty(::fileno(stderr)) != 0;
-  options.progress = !args.quiet && !args.no_progress && (args.progress || terminal);
+  RunProgressReporter progress(!args.quiet && !args.no_progress && (args.progress || terminal),
+                               !args.quiet);
+  options.progress = &progress;
 
   PicturePlan plan = PicturePlan::FromScenario(scenario, args.out_dir);
   if (args.frames || !args.video.empty()) {
@@ -101,8 +117,19 @@ int Run(const RunArgs& args) {
               << "\n";
     return kExitUsage;
   }
+  if (!args.backend.empty()) plan.backend = *ParseRenderBackend(args.backend);
   std::optional<RenderObserver> renderer;
   if (!args.no_render) {
+    // A back end that cannot draw is an error before the simulation, not after it.
+    const bool draws = plan.snapshot_at_end || !plan.snapshots_s.empty() || plan.every_s > 0.0 ||
+                       plan.frames_every_s > 0.0;
+    try {
+      if (draws) plan.CheckBackend();
+    } catch (const std::runtime_error& e) {
+      std::cerr << "totalsim run: error: render.backend " << scenarios::RenderBackendName(plan.backend)
+                << ": " << e.what() << " (or use --no-render)\n";
+      return kExitUsage;
+    }
     renderer.emplace(plan);
     options.observers.push_back(&*renderer);
   }
@@ -127,6 +154,12 @@ int Run(const RunArgs& args) {
     if (renderer && renderer->pictures() && !renderer->pictures()->written().empty()) {
       std::cerr << "; the " << renderer->pictures()->written().size()
                 << " picture(s) drawn so far are complete";
+      // Listed, so that the next run into DIR knows them as its own and replaces them.
+      try {
+        RecordPartialFiles(args.out_dir, renderer->RelativeNames());
+      } catch (const OutputError& record) {
+        std::cerr << "; " << record.what();
+      }
     }
     std::cerr << ")\n";
     return signals.signal() != 0 ? signals.ExitStatus() : kExitCheckFailed;
@@ -138,7 +171,8 @@ int Run(const RunArgs& args) {
     return kExitUsage;
   }
 
-  if (!args.quiet) {
+  // -q hides information, never a verdict against the run: a FAIL and its reasons stay.
+  if (!args.quiet || !summary.pass) {
     std::printf(
         "%s: %s  position_rmse_m %.4g  heading_rmse_deg %.4g  final_waypoint_error_m %.4g"
         "  real_time_factor %.0fx\n",
@@ -147,6 +181,8 @@ int Run(const RunArgs& args) {
         summary.real_time_factor);
     for (const std::string& failure : summary.failures)
       std::printf("  failed: %s\n", failure.c_str());
+  }
+  if (!args.quiet) {
     std::printf("  wrote %s\n", args.out_dir.c_str());
     if (renderer && renderer->pictures() && !renderer->pictures()->written().empty()) {
       const RunPictures& pictures = *renderer->pictures();
@@ -168,8 +204,9 @@ Command AddRunCommand(CLI::App& root) {
       "Simulate a scenario and write DIR/trajectory.csv, true.tum, estimate.tum, odometry.tum, "
       "summary.json and scenario.yaml, each complete or not at all. Exit 0 when the scenario's "
       "expect: criteria hold, 1 when one fails, 2 on bad input or when DIR cannot be written "
-      "(the path and the reason on stderr), 128+N when stopped by signal N (130 SIGINT, 143 "
-      "SIGTERM): the run stops at the next step and leaves no partial file (a second signal "
+      "or holds a file the run would replace but did not write (the scenario file itself, a "
+      "file summary.json does not list; the path and the reason on stderr), 128+N when "
+      "stopped by signal N (130 SIGINT, 143 SIGTERM): the run stops at the next step and leaves no partial file (a second signal "
       "kills at once; its temporary files are deleted by the next run).");
   CLI::App& app = *command.app;
   app.add_option("scenario", args->scenario_file, "Scenario YAML file (see scenarios/README.md)")
@@ -181,7 +218,9 @@ Command AddRunCommand(CLI::App& root) {
                  "Overrides one key before validation, value parsed as YAML: "
                  "--set robot.encoder_ticks_per_rev=512 --set controller.waypoints=[[0,0],[1,1]]")
       ->allow_extra_args(false);
-  app.add_flag("--quiet,-q", args->quiet, "Print nothing on success, no progress bar");
+  app.add_flag("--quiet,-q", args->quiet,
+               "Print nothing on success: no progress bar, no estimate, no information; a FAIL "
+               "verdict and its reasons are still printed (stdout)");
   const auto progress = app.add_flag("--progress", args->progress,
                                      "Show the progress bar even when stderr is not a terminal");
   app.add_flag("--no-progress", args->no_progress, "Never show the progress bar")
@@ -200,6 +239,12 @@ Command AddRunCommand(CLI::App& root) {
   app.add_option("--video", args->video,
                  "Assemble the frames into this H.264 file with ffmpeg (implies --frames; exit 2 "
                  "before any work when ffmpeg is not on PATH)")
+      ->excludes(no_render);
+  app.add_option("--backend", args->backend,
+                 "Off-screen OpenGL back end of the pictures: auto (default: the first that works, "
+                 "OSMesa then EGL), osmesa or egl; overrides render.backend; summary.json "
+                 "render_backend says which drew them")
+      ->check(CLI::IsMember({"auto", "osmesa", "egl"}))
       ->excludes(no_render);
   command.run = [args] { return Run(*args); };
   return command;

@@ -1,14 +1,19 @@
 // `totalsim sweep SCENARIO.yaml --param key=v1,v2 ... --seeds K --out DIR [--jobs N]
 // [--shard I/N] [--set k=v ...]` and `totalsim merge DIR... [--out DIR]`: parameter sweeps,
 // resumable and splittable over a cluster (docs/sweeps.md).
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "apps/totalsim/command.hpp"
+#include "apps/totalsim/progress.hpp"
 #include "scenarios/sweep.hpp"
 
 namespace totalsim::app {
@@ -50,11 +55,42 @@ int RunSweepCommand(const SweepArgs& args) {
     std::cerr << "totalsim sweep: error: " << e.what() << "\n";
     return kExitUsage;
   }
+  // Progress: a bar on a terminal, else one line per run; an estimate before a sweep of more
+  // than a minute. Both off with -q.
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  std::unique_ptr<LongWork> work;
+  const auto start = std::chrono::steady_clock::now();
   if (!args.quiet) {
-    options.on_run_done = [](const SweepProgress& p) {
-      std::fprintf(stderr, "sweep: run %lld %s (%lld/%lld)\n", static_cast<long long>(p.run_id),
-                   p.pass ? "PASS" : "FAIL", static_cast<long long>(p.done),
-                   static_cast<long long>(p.todo));
+    options.on_run_done = [&work, &args, terminal, start](const SweepProgress& p) {
+      const double wall_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!work) {
+        LongWork::Options o;
+        o.command = "sweep";
+        o.bar = terminal;
+        o.what = [todo = p.todo, &args](double done, double wall) {
+          char text[200];
+          const std::string jobs = args.jobs == 1  ? std::string("1 job")
+                                   : args.jobs > 1 ? std::to_string(args.jobs) + " jobs"
+                                                   : std::string("every core");
+          std::snprintf(text, sizeof text, "for %lld runs of %s (%.3g s per run on %s)",
+                        static_cast<long long>(todo), args.scenario_file.c_str(),
+                        done > 0.0 ? wall / done : 0.0, jobs.c_str());
+          return std::string(text);
+        };
+        o.detail = [](double done, double total, double) {
+          return std::to_string(static_cast<long long>(done)) + " / " +
+                 std::to_string(static_cast<long long>(total)) + " runs ";
+        };
+        o.stop_hint = "Ctrl-C stops cleanly (finished runs are kept; the same command resumes)";
+        work = std::make_unique<LongWork>(std::move(o), static_cast<double>(p.todo));
+      }
+      if (!terminal) {
+        std::fprintf(stderr, "sweep: run %lld %s (%lld/%lld)\n",
+                     static_cast<long long>(p.run_id), p.pass ? "PASS" : "FAIL",
+                     static_cast<long long>(p.done), static_cast<long long>(p.todo));
+      }
+      work->Update(static_cast<double>(p.done), wall_s);
     };
   }
 
@@ -62,8 +98,14 @@ int RunSweepCommand(const SweepArgs& args) {
   try {
     result = RunSweep(options);
   } catch (const std::exception& e) {
+    if (work) work->End(0.0, 0.0, false);
     std::cerr << "totalsim sweep: error: " << e.what() << "\n";
     return kExitUsage;
+  }
+  if (work) work->End(static_cast<double>(result.ran), result.wall_time_s, !result.interrupted);
+  if (!args.quiet) {
+    for (const std::string& note : result.notes)
+      std::fprintf(stderr, "totalsim sweep: note: %s\n", note.c_str());
   }
 
   const std::string shard_text = args.shard ? " of shard " + *args.shard : "";
@@ -117,10 +159,16 @@ int RunMergeCommand(const MergeArgs& args) {
     return kExitCheckFailed;
   }
   if (!args.quiet) {
+    std::set<fs::path> distinct;
+    for (const fs::path& d : dirs) {
+      std::error_code ec;
+      const fs::path canonical = fs::weakly_canonical(d, ec);
+      distinct.insert(ec ? d : canonical);
+    }
     std::printf(
         "merge: %lld runs from %zu director%s; wrote %s/results.csv, summary.csv, "
         "timing.csv%s\n",
-        static_cast<long long>(result.found), dirs.size(), dirs.size() == 1 ? "y" : "ies",
+        static_cast<long long>(result.found), distinct.size(), distinct.size() == 1 ? "y" : "ies",
         out.string().c_str(), result.plot_note.empty() ? ", plots/*.png" : "");
   }
   if (!result.plot_note.empty() && !args.no_plots)
@@ -142,7 +190,9 @@ Command AddSweepCommand(CLI::App& root) {
       "and the reason on stderr; finished runs are kept), 128+N when stopped by signal N (130 "
       "SIGINT, 143 SIGTERM): no new run starts, the runs in flight finish and are kept, no "
       "partial file is left (a second signal kills at once, losing only the runs in flight; "
-      "their temporary files are deleted by the next run).");
+      "their temporary files are deleted by the next run). A damaged runs/<id>.json is run "
+      "again (with a note); a DIR without sweep.json that holds a sweep's files (results.csv, "
+      "runs/...) is refused, exit 2.");
   CLI::App& app = *command.app;
   app.add_option("scenario", args->scenario_file, "Scenario YAML file (see scenarios/README.md)")
       ->required();
@@ -178,8 +228,10 @@ Command AddMergeCommand(CLI::App& root) {
   command.app = root.add_subcommand(
       "merge",
       "Join the shards of a sweep (directories sharing one sweep.json definition) and write "
-      "results.csv, summary.csv, timing.csv and plots/ as the unsharded sweep would. Exit 0 when "
-      "complete, 1 when runs are missing (listed), 2 on mismatched or duplicate runs.");
+      "results.csv, summary.csv, timing.csv and plots/ as the unsharded sweep would. A directory "
+      "named twice is read once (shards may share one). Exit 0 when complete, 1 when runs are "
+      "missing (listed), 2 when the directories hold different sweeps, a run appears in two "
+      "different directories, a run file is damaged, or --out cannot be written.");
   CLI::App& app = *command.app;
   app.add_option("dirs", args->dirs, "Sweep directories")->required();
   app.add_option("--out,-o", args->out_dir, "Where to write the tables; default: the first DIR");

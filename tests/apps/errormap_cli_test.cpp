@@ -13,7 +13,12 @@
 #include <string>
 #include <vector>
 
+#include <signal.h>
+
+#include <nlohmann/json.hpp>
+
 #include "cli_support.hpp"
+#include "long_work_support.hpp"
 
 namespace {
 
@@ -193,6 +198,45 @@ TEST_F(ErrormapCliTest, UnwritableOutIsAnErrorNamingThePath) {
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
   }
   EXPECT_EQ(ReadFile(file), "not a directory\n");
+}
+
+// Issue 12, item 1: errormap replaces only what an errormap wrote (report.json lists it).
+TEST_F(ErrormapCliTest, ReplacesOnlyItsOwnFiles) {
+  const fs::path out = dir_ / "map";
+  const std::vector<std::string> small = {"--out",    out.string(), "--beacons", "config1",
+                                          "--sigma-deg", "0.1",      "--step",    "0.5",
+                                          "--trials", "10",          "--no-plots"};
+  fs::create_directories(out);
+  WriteFile(out / "config1_sigma0.1deg.csv", "mine\n");
+  const CliResult refused = Run(small);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr((out / "config1_sigma0.1deg.csv").string() +
+                                     " was not written by totalsim errormap"));
+  EXPECT_EQ(ReadFile(out / "config1_sigma0.1deg.csv"), "mine\n");
+  fs::remove(out / "config1_sigma0.1deg.csv");
+  WriteFile(out / "notes.txt", "mine\n");
+  ASSERT_EQ(Run(small).exit_code, 0);
+  const auto report = nlohmann::json::parse(ReadFile(out / "report.json"));
+  EXPECT_EQ(report["files"], (nlohmann::json{"config1_sigma0.1deg.csv", "report.json",
+                                             "report.md"}));
+  EXPECT_EQ(Run(small).exit_code, 0) << "its own files are replaced";
+  EXPECT_EQ(ReadFile(out / "notes.txt"), "mine\n");
+}
+
+// Issue 12, item 7: an errormap of more than a minute says how long first.
+TEST_F(ErrormapCliTest, ALongErrormapPrintsAnEstimate) {
+  const StoppedJob job = StopWhenPrinted(
+      // Rows of two points (the unit of progress), 65536 trials each: 4.19e9 triangulations,
+      // minutes of work.
+      {"errormap", "--out", (dir_ / "big").string(), "--beacons", "config1", "--sigma-deg",
+       "0.01,0.1", "--area=0,0.0005,-4,4", "--step", "0.0005", "--trials", "65536", "--threads",
+       "1", "--no-plots"},
+      "Ctrl-C stops", SIGINT, dir_);
+  ASSERT_TRUE(job.printed) << job.err;
+  EXPECT_THAT(job.err, ::testing::ContainsRegex(
+                           "totalsim errormap: about [0-9]+ (d|h|min) [0-9]+ (h|min|s) for "
+                           "4.19e\\+09 triangulations"));
+  EXPECT_EQ(job.signal, SIGINT);
 }
 
 }  // namespace

@@ -3,18 +3,24 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli_support.hpp"
+#include "long_work_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 /// Width and height from a PNG's signature and IHDR chunk; {-1, -1} when it is not a PNG.
@@ -206,9 +212,216 @@ TEST_F(RenderCliTest, BadRenderSectionNamesTheKey) {
   const CliResult r = RunShort(dir_ / "run", {"--set", "render.view=side"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("render.view: 'side' is not one of top, perspective, both"));
+  // A snapshot after the end of a shortened run is dropped with a note, not refused.
   const CliResult late = RunShort(dir_ / "run", {"--set", "render.snapshots=[5]"});
-  EXPECT_EQ(late.exit_code, 2);
-  EXPECT_THAT(late.err, HasSubstr("render.snapshots[0]: 5 is after the end of the run"));
+  EXPECT_NE(late.exit_code, 2) << late.err;
+  EXPECT_THAT(late.err, HasSubstr("note: " + std::string(TOTALSIM_SOURCE_DIR) +
+                                  "/scenarios/square_loop.yaml (--set render.snapshots=[5]): "
+                                  "render.snapshots[0]: 5 s is after the end of the run "
+                                  "(duration_s 2); dropped"));
+  const CliResult quiet = RunShort(dir_ / "run", {"--set", "render.snapshots=[5]", "-q"});
+  EXPECT_THAT(quiet.err, Not(HasSubstr("note:")));
+  const CliResult unrendered =
+      RunShort(dir_ / "run", {"--set", "render.snapshots=[5]", "--no-render"});
+  EXPECT_THAT(unrendered.err, Not(HasSubstr("render.snapshots")));
+}
+
+/// The lines of text, split at '\n' (the last one may be cut short).
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+// Issue 12, item 9: render draws a run's own files only, and says where they are damaged.
+class RenderChecksTest : public RenderCliTest {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(RunShort(run_, {"--no-render"}).exit_code, 0);
+    trajectory_ = ReadFile(run_ / "trajectory.csv");
+    rows_ = Lines(trajectory_);
+  }
+  /// render with trajectory.csv replaced by text: the exit code and stderr.
+  CliResult RenderWith(const std::string& text, std::vector<std::string> extra = {}) const {
+    WriteFile(run_ / "trajectory.csv", text);
+    std::vector<std::string> args = {"render", run_.string(), "--out", (dir_ / "pictures").string(),
+                                     "--size", "32x24", "--at", "end"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return Cli(args);
+  }
+  const fs::path run_ = dir_ / "run";
+  std::string trajectory_;
+  std::vector<std::string> rows_;
+};
+
+TEST_F(RenderChecksTest, TheRunsOwnFilesRender) {
+  const CliResult r = RenderWith(trajectory_);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(RenderChecksTest, ATruncatedTrajectoryIsRefused) {
+  // Cut at the end of a row: every row parses, the fingerprint tells.
+  std::vector<std::string> cut(rows_.begin(), rows_.begin() + 50);
+  const CliResult r = RenderWith(Join(cut));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("trajectory.csv: "));
+  EXPECT_THAT(r.err, HasSubstr("49 rows, but "));
+  EXPECT_THAT(r.err, HasSubstr("201 rows: truncated"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Cut inside a row.
+  const CliResult inside = RenderWith(trajectory_.substr(0, trajectory_.size() - 7));
+  EXPECT_EQ(inside.exit_code, 2);
+  EXPECT_THAT(inside.err, HasSubstr("trajectory.csv:202: the last row is cut short"));
+}
+
+TEST_F(RenderChecksTest, ReorderedRowsAreRefusedNamingLineAndColumn) {
+  std::vector<std::string> swapped = rows_;
+  std::swap(swapped[10], swapped[11]);
+  const CliResult r = RenderWith(Join(swapped));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("trajectory.csv:12: column 1 't': t = 0.09 after t = 0.1: rows "
+                               "are out of order"));
+}
+
+TEST_F(RenderChecksTest, NonFinitePosesAreRefusedNamingLineAndColumn) {
+  for (const char* value : {"1e300", "nan", "-inf"}) {
+    SCOPED_TRACE(value);
+    std::vector<std::string> damaged = rows_;
+    std::string& row = damaged[20];
+    const std::size_t first = row.find(',');
+    const std::size_t second = row.find(',', first + 1);
+    row = row.substr(0, first + 1) + value + row.substr(second);  // x_true
+    const CliResult r = RenderWith(Join(damaged));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr(std::string("trajectory.csv:21: column 2 'x_true': ") + value +
+                                 " is not a pose value"));
+  }
+}
+
+TEST_F(RenderChecksTest, AChangedOrForeignTrajectoryIsRefused) {
+  std::vector<std::string> changed = rows_;
+  changed[30].back() = changed[30].back() == '1' ? '2' : '1';  // ticks_right, same length
+  const CliResult r = RenderWith(Join(changed));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("trajectory.csv: content hash 0x"));
+  EXPECT_THAT(r.err, HasSubstr("changed after the run, or from another run"));
+}
+
+TEST_F(RenderChecksTest, AScenarioOfAnotherRunIsRefused) {
+  const std::string yaml = ReadFile(run_ / "scenario.yaml");
+  const std::size_t at = yaml.find("\nseed: ");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  const std::size_t end = yaml.find('\n', at + 1);
+  WriteFile(run_ / "scenario.yaml", yaml.substr(0, at) + "\nseed: 12345" + yaml.substr(end));
+  const CliResult r = RenderWith(trajectory_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("scenario.yaml: scenario fingerprint 0x"));
+  EXPECT_THAT(r.err, HasSubstr("edited after the run, or from another run"));
+}
+
+TEST_F(RenderChecksTest, ARunWrittenBeforeFingerprintsRendersWithANote) {
+  auto summary = nlohmann::json::parse(ReadFile(run_ / "summary.json"));
+  summary.erase("trajectory_csv");
+  summary.erase("scenario_fingerprint");
+  summary.erase("files");
+  WriteFile(run_ / "summary.json", summary.dump(2));
+  const CliResult r = RenderWith(trajectory_);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("has no fingerprints (a run written before them)"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(RenderChecksTest, NanOptionsAreNamed) {
+  const CliResult at = RenderWith(trajectory_, {"--at", "nan"});
+  EXPECT_EQ(at.exit_code, 2);
+  EXPECT_THAT(at.err, HasSubstr("--at nan: not a finite number; expected a time in [0, 2] s"));
+  const CliResult fps = RenderWith(trajectory_, {"--fps", "nan"});
+  EXPECT_EQ(fps.exit_code, 2);
+  EXPECT_THAT(fps.err, HasSubstr("--fps nan: not a number"));
+}
+
+// Issue 12, item 1: render replaces only pictures a totalsim command wrote and lists them, so
+// the next run into the directory replaces them too.
+TEST_F(RenderCliTest, RenderListsItsPicturesAndRefusesForeignOnes) {
+  const fs::path run = dir_ / "run";
+  ASSERT_EQ(RunShort(run, {"--no-render"}).exit_code, 0);
+  ASSERT_EQ(Cli({"render", run.string(), "--size", "32x24", "--at", "0.5"}).exit_code, 0);
+  const auto summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
+  EXPECT_NE(std::find(summary["files"].begin(), summary["files"].end(), "snapshot_000.500s.png"),
+            summary["files"].end());
+  ASSERT_EQ(Cli({"render", run.string(), "--size", "32x24", "--at", "0.5"}).exit_code, 0)
+      << "its own picture is replaced";
+  ASSERT_EQ(RunShort(run, {"--no-render"}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(run / "snapshot_000.500s.png")) << "the next run removed it";
+
+  const fs::path other = dir_ / "other";
+  fs::create_directories(other);
+  WriteFile(other / "snapshot_000.500s.png", "mine");
+  const CliResult r =
+      Cli({"render", run.string(), "--out", other.string(), "--size", "32x24", "--at", "0.5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr((other / "snapshot_000.500s.png").string() +
+                               " was not written by totalsim"));
+  EXPECT_EQ(ReadFile(other / "snapshot_000.500s.png"), "mine");
+}
+
+// Issue 12, item 7: render --frames of more than a minute says so first.
+TEST_F(RenderCliTest, ALongFrameSequencePrintsAnEstimate) {
+  const fs::path run = dir_ / "run";
+  ASSERT_EQ(RunShort(run, {"--no-render", "--set", "duration_s=10"}).exit_code, 0);
+  const StoppedJob job = StopWhenPrinted(
+      {"render", run.string(), "--out", (dir_ / "frames").string(), "--frames", "--fps", "1000",
+       "--size", "1280x960"},
+      "Ctrl-C stops", SIGINT, dir_);
+  ASSERT_TRUE(job.printed) << job.err;
+  EXPECT_THAT(job.err, ::testing::ContainsRegex(
+                           "totalsim render: about [0-9]+ (h|min) [0-9]+ (min|s) for 1000[0-9] "
+                           "pictures"));
+  EXPECT_EQ(job.signal, SIGINT);
+}
+
+}  // namespace
+
+namespace {
+
+// Both back ends draw llvmpipe's pixels here: a run drawn with EGL and redrawn with OSMesa (and
+// the reverse) gives the same bytes, and summary.json says which back end drew the run's pictures.
+TEST_F(RenderCliTest, BackendsAreChosenReportedAndDrawTheSameBytes) {
+  const fs::path egl = dir_ / "egl";
+  CliResult r = RunShort(egl, {"--backend", "egl"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(egl / "summary.json"))["render_backend"], "egl");
+  const fs::path osmesa = dir_ / "osmesa";
+  r = RunShort(osmesa, {"--set", "render.backend=osmesa"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(osmesa / "summary.json"))["render_backend"], "osmesa");
+  EXPECT_EQ(ReadFile(egl / "snapshot_002.000s.png"), ReadFile(osmesa / "snapshot_002.000s.png"));
+
+  const fs::path again = dir_ / "again";
+  r = Cli({"render", egl.string(), "--out", again.string(), "--at", "1", "--backend", "osmesa"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("with osmesa"));
+  EXPECT_EQ(ReadFile(again / "snapshot_001.000s.png"), ReadFile(egl / "snapshot_001.000s.png"));
+
+  const fs::path none = dir_ / "none";
+  r = RunShort(none, {"--no-render"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(ReadFile(none / "summary.json"))["render_backend"].is_null());
+
+  r = RunShort(dir_ / "bad", {"--backend", "vulkan"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("vulkan"));
+  r = RunShort(dir_ / "bad2", {"--set", "render.backend=vulkan"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("render.backend"));
 }
 
 }  // namespace

@@ -17,11 +17,13 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "long_work_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 /// A unit quaternion's norm is 1 up to the rounding of sin/cos and of the shortest decimal
@@ -375,6 +377,122 @@ TEST_F(RunCliTest, StdoutOnAFullDeviceExitsTwo) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("cannot write the standard output: No space left on device"));
   EXPECT_TRUE(fs::exists(out / "summary.json")) << "the run's files are complete all the same";
+}
+
+// Issue 12, item 1: a run never replaces a file it did not write, its input above all.
+TEST_F(RunCliTest, AScenarioInsideOutIsRefusedAndLeftAsItWas) {
+  const fs::path x = dir_ / "X";
+  fs::create_directories(x);
+  fs::copy_file(std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml",
+                x / "scenario.yaml");
+  const std::string before = ReadFile(x / "scenario.yaml");
+  const CliResult r = Run({(x / "scenario.yaml").string(), "--out", x.string(), "--set",
+                           "duration_s=0.5", "--no-render"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("SCENARIO " + (x / "scenario.yaml").string() + " is the file " +
+                               (x / "scenario.yaml").string() + " that this command writes"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(ReadFile(x / "scenario.yaml"), before);
+  EXPECT_EQ(std::distance(fs::directory_iterator(x), fs::directory_iterator()), 1);
+  // Also when X holds a finished run whose manifest lists scenario.yaml.
+  ASSERT_EQ(RunDefault(x / "run", {"--no-render", "--set", "expect={}"}).exit_code, 0);
+  const std::string effective = ReadFile(x / "run" / "scenario.yaml");
+  const CliResult again = Run({(x / "run" / "scenario.yaml").string(), "--out",
+                               (x / "run").string(), "--no-render"});
+  EXPECT_EQ(again.exit_code, 2) << again.err;
+  EXPECT_EQ(ReadFile(x / "run" / "scenario.yaml"), effective);
+}
+
+TEST_F(RunCliTest, AForeignTrajectoryIsRefused) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  WriteFile(out / "trajectory.csv", "t,x\n0,1\n");
+  const CliResult r = RunDefault(out, {"--no-render"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr((out / "trajectory.csv").string() +
+                               " was not written by a totalsim run (no summary.json lists it)"));
+  EXPECT_EQ(ReadFile(out / "trajectory.csv"), "t,x\n0,1\n");
+}
+
+TEST_F(RunCliTest, AShortRunIntoALongRunsDirectoryLeavesOnlyItsOwnFilesAndTheUsers) {
+  const fs::path out = dir_ / "out";
+  const std::vector<std::string> small = {"--set", "render.width=32", "--set", "render.height=24",
+                                          "--set", "render.snapshots=[1, end]", "--set",
+                                          "expect={}", "--set"};
+  std::vector<std::string> sixty = small;
+  sixty.push_back("duration_s=60");
+  std::vector<std::string> args = {std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml",
+                                   "--out", out.string()};
+  std::vector<std::string> long_run = args;
+  long_run.insert(long_run.end(), sixty.begin(), sixty.end());
+  ASSERT_EQ(Run(long_run).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "snapshot_060.000s.png"));
+  WriteFile(out / "notes.txt", "my notes");
+  std::vector<std::string> short_run = args;
+  short_run.insert(short_run.end(), small.begin(), small.end());
+  short_run.push_back("duration_s=3");
+  const CliResult r = Run(short_run);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"estimate.tum", "notes.txt", "odometry.tum",
+                                          "scenario.yaml", "snapshot_001.000s.png",
+                                          "snapshot_003.000s.png", "summary.json",
+                                          "trajectory.csv", "true.tum"}));
+  EXPECT_EQ(ReadFile(out / "notes.txt"), "my notes");
+  const auto summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_EQ(summary["files"].size(), 8u);
+}
+
+// Issue 12, item 6: -q keeps a verdict against the run and its reasons.
+TEST_F(RunCliTest, QuietStillPrintsAFailAndItsReasons) {
+  const CliResult r = RunDefault(dir_ / "out", {"--no-render", "--quiet", "--set",
+                                                "expect={final_waypoint_error_m: 1e-6}"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("square_loop: FAIL"));
+  EXPECT_THAT(r.out, HasSubstr("  failed: final_waypoint_error_m "));
+  EXPECT_THAT(r.out, Not(HasSubstr("wrote")));
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(RunCliTest, FpsNanIsNamed) {
+  const CliResult r = RunDefault(dir_ / "out", {"--frames", "--fps", "nan"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--fps nan: not a number"));
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// Issue 12, item 7: a run of more than a minute says how long it will take, and stops cleanly.
+TEST_F(RunCliTest, ALongRunPrintsAnEstimateAndStopsCleanlyOnSigint) {
+  const fs::path out = dir_ / "out";
+  const StoppedJob job = StopWhenPrinted(
+      {"run", std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--out",
+       out.string(), "--no-render", "--set", "duration_s=1e6", "--set", "expect={}"},
+      "Ctrl-C stops cleanly\n", SIGINT, dir_);
+  ASSERT_TRUE(job.printed) << job.err;
+  EXPECT_EQ(job.exit_code, 128 + SIGINT) << job.err;
+  EXPECT_THAT(job.err, ::testing::ContainsRegex(
+                           "totalsim run: about [0-9]+ (d|h) [0-9]+ (h|min) for duration_s 1e\\+06 "
+                           "at [0-9]+x real time \\(measured over [0-9.]+ s\\); "
+                           "Ctrl-C stops cleanly"));
+  EXPECT_THAT(job.err, HasSubstr("interrupted at t = "));
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+  // -q: no estimate.
+  const StoppedJob quiet = StopWhenPrinted(
+      {"run", std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--out",
+       out.string(), "--no-render", "--set", "duration_s=1", "--set", "expect={}", "-q"},
+      "about", SIGINT, dir_);
+  EXPECT_FALSE(quiet.printed) << quiet.err;
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+}
+
+// Issue 12, item 6: an unknown subcommand is named, with the valid ones.
+TEST(MainCliTest, AnUnknownSubcommandIsNamed) {
+  const CliResult r = RunCli({"frobnicate"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "totalsim: error: unknown subcommand 'frobnicate'; one of: triangulate, run, "
+            "errormap, render, sweep, merge (totalsim --help)\n");
 }
 
 }  // namespace

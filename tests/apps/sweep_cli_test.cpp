@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "long_work_support.hpp"
 
 namespace {
 
@@ -271,6 +272,106 @@ TEST_F(SweepCliTest, MergeReportsMissingRunsAndMismatchedSweeps) {
                                            "--out", (dir_ / "m").string()});
   EXPECT_EQ(mismatch.exit_code, 2);
   EXPECT_THAT(mismatch.err, HasSubstr("different sweep"));
+}
+
+/// A small sweep: 2 values x 1 seed of half a simulated second.
+std::vector<std::string> TinySweep(const fs::path& out) {
+  return {std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--param",
+          "controller.speed_m_s=0.2,0.4", "--set", "duration_s=0.5", "--set", "expect={}",
+          "--out", out.string(), "--jobs", "1"};
+}
+
+// Issue 12, item 6: a damaged resume file is a run to do again, said in one line.
+TEST_F(SweepCliTest, ADamagedRunFileIsRunAgainWithANote) {
+  std::vector<std::string> args = TinySweep(dir_ / "sw");
+  args.push_back("--no-plots");
+  ASSERT_EQ(Run("sweep", args).exit_code, 0);
+  const std::string results = ReadFile(dir_ / "sw" / "results.csv");
+  WriteFile(dir_ / "sw" / "runs" / "000000.json", "");
+  const CliResult r = Run("sweep", args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("totalsim sweep: note: " +
+                               (dir_ / "sw" / "runs" / "000000.json").string() +
+                               " is empty or damaged (not a finished run's JSON): run 0 runs "
+                               "again"));
+  EXPECT_THAT(r.out, HasSubstr("(1 already done, 1 run now)"));
+  EXPECT_EQ(ReadFile(dir_ / "sw" / "results.csv"), results);
+  // merge names a damaged file and what to do.
+  WriteFile(dir_ / "sw" / "runs" / "000001.json", "{\"run_id\": ");
+  const CliResult merged = Run("merge", {(dir_ / "sw").string(), "--out", (dir_ / "m").string()});
+  EXPECT_EQ(merged.exit_code, 2);
+  EXPECT_THAT(merged.err, HasSubstr("000001.json: not valid JSON"));
+  EXPECT_THAT(merged.err, HasSubstr("run the sweep command of its shard again"));
+}
+
+// Issue 12, item 1: a directory without sweep.json holding a sweep's files is not replaced.
+TEST_F(SweepCliTest, ForeignTablesAreRefused) {
+  fs::create_directories(dir_ / "sw");
+  WriteFile(dir_ / "sw" / "results.csv", "mine\n");
+  std::vector<std::string> args = TinySweep(dir_ / "sw");
+  args.push_back("--no-plots");
+  const CliResult r = Run("sweep", args);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr((dir_ / "sw" / "results.csv").string() +
+                               " was not written by totalsim sweep (no sweep.json"));
+  EXPECT_EQ(ReadFile(dir_ / "sw" / "results.csv"), "mine\n");
+  EXPECT_FALSE(fs::exists(dir_ / "sw" / "sweep.json"));
+}
+
+// Issue 12, item 6: gnuplot's messages are shown when it fails, never otherwise.
+TEST_F(SweepCliTest, GnuplotIsQuietUnlessItFails) {
+  const fs::path bin = dir_ / "bin";
+  fs::create_directories(bin);
+  const std::string path = "PATH=" + bin.string() + ":" + std::getenv("PATH");
+  const auto fake_gnuplot = [&](const std::string& body) {
+    WriteFile(bin / "gnuplot", "#!/bin/sh\n" + body + "\n");
+    fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  };
+  fake_gnuplot("echo 'warning: Skipping data file with no valid points' >&2; exit 0");
+  std::vector<std::string> args = TinySweep(dir_ / "quiet");
+  args.insert(args.begin(), "sweep");
+  args.push_back("-q");
+  const CliResult quiet = RunCli(args, {}, {path});
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, "");
+
+  fake_gnuplot("echo 'line 3: unknown terminal pngcairo' >&2; exit 1");
+  args = TinySweep(dir_ / "failing");
+  args.insert(args.begin(), "sweep");
+  args.push_back("-q");
+  const CliResult failing = RunCli(args, {}, {path});
+  EXPECT_EQ(failing.exit_code, 0) << "the tables are written; the plots' failure is a note";
+  EXPECT_THAT(failing.err, HasSubstr("gnuplot failed (exit 1)"));
+  EXPECT_THAT(failing.err, HasSubstr("line 3: unknown terminal pngcairo"));
+  EXPECT_EQ(std::count(failing.err.begin(), failing.err.end(), '\n'), 1) << failing.err;
+}
+
+// Issue 12, item 6: a directory named twice is read once, as merge's help says.
+TEST_F(SweepCliTest, MergeReadsADirectoryNamedTwiceOnce) {
+  std::vector<std::string> args = TinySweep(dir_ / "sw");
+  args.push_back("--no-plots");
+  ASSERT_EQ(Run("sweep", args).exit_code, 0);
+  const CliResult r = Run("merge", {(dir_ / "sw").string(), (dir_ / "sw").string(), "--no-plots"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("merge: 2 runs from 1 directory;"));
+  const CliResult help = Run("merge", {"--help"});
+  EXPECT_THAT(help.out, HasSubstr("A directory named twice is read once"));
+}
+
+// Issue 12, item 7: a sweep of more than a minute says how long, and stops cleanly.
+TEST_F(SweepCliTest, ALongSweepPrintsAnEstimateAndStopsCleanly) {
+  const StoppedJob job = StopWhenPrinted(
+      {"sweep", std::string(TOTALSIM_SOURCE_DIR) + "/scenarios/square_loop.yaml", "--seeds",
+       "100000", "--set", "duration_s=1", "--set", "expect={}", "--out",
+       (dir_ / "long").string(), "--jobs", "1", "--no-plots"},
+      "the same command resumes)\n", SIGINT, dir_);
+  ASSERT_TRUE(job.printed) << job.err;
+  EXPECT_THAT(job.err, ::testing::ContainsRegex(
+                           "totalsim sweep: about [0-9]+ (d|h|min) [0-9]+ (h|min|s) for 100000 runs of "
+                           ".*square_loop.yaml \\([0-9.e-]+ s per run on 1 job\\)"));
+  EXPECT_EQ(job.exit_code, 128 + SIGINT) << job.err;
+  EXPECT_THAT(job.err, HasSubstr("run the same command again to resume"));
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using totalsim::testing::ReadFile;
+using totalsim::testing::WriteFile;
 
 const fs::path kScenario = fs::path(TOTALSIM_SOURCE_DIR) / "scenarios" / "square_loop.yaml";
 
@@ -188,6 +189,25 @@ TEST_F(SweepTest, StopAfterTheLastRunSkipsTheTablesAndTheResumeWritesThem) {
   EXPECT_EQ(resumed.skipped, 8);
   EXPECT_EQ(resumed.ran, 0);
   EXPECT_TRUE(resumed.tables_written);
+}
+
+// Issue 12: a damaged run file is an unfinished run (noted), a foreign table is refused.
+TEST_F(SweepTest, ADamagedRunFileRunsAgainAndForeignTablesAreRefused) {
+  const SweepOptions o = SmallSweep(dir_);
+  RunSweep(o);
+  const std::string results = ReadFile(dir_ / "results.csv");
+  WriteFile(dir_ / "runs" / "000003.json", "{\"run_id\": 3, \"par");
+  const SweepResult resumed = RunSweep(o);
+  EXPECT_EQ(resumed.ran, 1);
+  ASSERT_EQ(resumed.notes.size(), 1u);
+  EXPECT_THAT(resumed.notes[0], HasSubstr("000003.json is empty or damaged"));
+  EXPECT_EQ(ReadFile(dir_ / "results.csv"), results);
+
+  const fs::path other = dir_ / "other";
+  fs::create_directories(other);
+  WriteFile(other / "summary.csv", "mine\n");
+  EXPECT_THROW(RunSweep(SmallSweep(other)), SweepError);
+  EXPECT_EQ(ReadFile(other / "summary.csv"), "mine\n");
 }
 
 TEST_F(SweepTest, ADifferentDefinitionInTheSameDirectoryNeedsForce) {
