@@ -369,17 +369,24 @@ ErrorMap ComputeErrorMap(const ErrorMapOptions& options, const ErrorMapProgress&
   std::atomic<std::size_t> next_row{0};
   std::atomic<std::size_t> points_done{0};
   // Rows are the unit of work; each cell depends only on (seed, its index), so neither the
-  // thread count nor the order of the rows changes a single bit of the result.
-  auto work = [&](const std::function<void()>& after_row) {
+  // thread count nor the order of the rows changes a single bit of the result. Progress is
+  // counted every kProgressCells cells, not per row: a row of 4001 points at 1e6 trials is
+  // 4e9 triangulations, and a job must say early how long it will take.
+  constexpr std::size_t kProgressCells = 16;
+  auto work = [&](const std::function<void()>& after_cells) {
     Scratch scratch(static_cast<std::size_t>(options.trials));
     for (std::size_t j = next_row.fetch_add(1); j < map.ny; j = next_row.fetch_add(1)) {
       const double y = options.grid.y(j);
+      std::size_t uncounted = 0;
       for (std::size_t i = 0; i < map.nx; ++i) {
         const std::size_t index = j * map.nx + i;
         map.cells[index] = Evaluate(context, Eigen::Vector2d(options.grid.x(i), y), index, scratch);
+        if (++uncounted == kProgressCells || i + 1 == map.nx) {
+          points_done.fetch_add(uncounted, std::memory_order_relaxed);
+          uncounted = 0;
+          if (after_cells) after_cells();
+        }
       }
-      points_done.fetch_add(map.nx, std::memory_order_relaxed);
-      if (after_row) after_row();
     }
   };
 
