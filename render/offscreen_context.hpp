@@ -51,6 +51,6 @@ class OffscreenContext {
 /// is not built in, not available at run time, or gives no core profile of at least OpenGL 3.3
 /// (kAuto: the reasons of every back end tried).
 std::unique_ptr<OffscreenContext> CreateOffscreenContext(
-    ContextBackend backend = ContextBackend::kOsmesa);
+    ContextBackend backend = ContextBackend::kAuto);
 
 }  // namespace totalsim::render

@@ -32,6 +32,7 @@ TEST(EmptyEnvironmentChild, DISABLED_RenderAndWrite) {
   ASSERT_EQ(std::getenv("PATH"), nullptr);
   RenderOptions options = test::SmallOptions();
   RenderSnapshot(test::KnownScene(), test::KnownFrame(), options, ChildOutput(::getpid()));
+  if (!ContextBackendBuilt(ContextBackend::kEgl)) return;
   RendererConfig egl;
   egl.backend = ContextBackend::kEgl;
   RenderSnapshot(test::KnownScene(), test::KnownFrame(), options, ChildEglOutput(::getpid()),
@@ -64,8 +65,10 @@ TEST(EmptyEnvironmentTest, RendersWithNoEnvironmentAtAll) {
   Renderer renderer;
   const Image here = renderer.Render(test::KnownScene(), test::KnownFrame(), test::SmallOptions());
   EXPECT_EQ(ReadPng(out).rgba, here.rgba);
-  ASSERT_TRUE(std::filesystem::exists(ChildEglOutput(pid))) << ChildEglOutput(pid);
-  EXPECT_EQ(ReadPng(ChildEglOutput(pid)).rgba, here.rgba) << "EGL in an empty environment";
+  if (ContextBackendBuilt(ContextBackend::kEgl)) {
+    ASSERT_TRUE(std::filesystem::exists(ChildEglOutput(pid))) << ChildEglOutput(pid);
+    EXPECT_EQ(ReadPng(ChildEglOutput(pid)).rgba, here.rgba) << "EGL in an empty environment";
+  }
   std::filesystem::remove(out);
   std::filesystem::remove(ChildEglOutput(pid));
 }

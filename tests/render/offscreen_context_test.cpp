@@ -17,7 +17,26 @@
 namespace totalsim::render {
 namespace {
 
-TEST(OffscreenContextTest, GivesACoreProfileContext) {
+#ifndef TOTALSIM_EXPECT_ALL_BACKENDS
+#define TOTALSIM_EXPECT_ALL_BACKENDS 0
+#endif
+
+/// Skips the test when the build was configured without the back end; fails when it was
+/// configured with it (-DTOTALSIM_WITH_... ON, the default) but its library was not found.
+#define REQUIRE_BACKEND(backend)                                                        \
+  do {                                                                                  \
+    if (!ContextBackendBuilt(backend)) {                                                \
+      if (TOTALSIM_EXPECT_ALL_BACKENDS) FAIL() << ToString(backend) << " is not built"; \
+      GTEST_SKIP() << ToString(backend) << " back end not built";                       \
+    }                                                                                   \
+  } while (false)
+
+class OffscreenContextTest : public ::testing::Test {
+ protected:
+  void SetUp() override { REQUIRE_BACKEND(ContextBackend::kOsmesa); }
+};
+
+TEST_F(OffscreenContextTest, GivesACoreProfileContext) {
   const std::unique_ptr<OffscreenContext> context = CreateOffscreenContext();
   ASSERT_NE(context, nullptr);
   EXPECT_EQ(context->backend(), ContextBackend::kOsmesa);
@@ -25,7 +44,7 @@ TEST(OffscreenContextTest, GivesACoreProfileContext) {
       << context->Description();
 }
 
-TEST(OffscreenContextTest, CreateAndDestroyFiftyTimes) {
+TEST_F(OffscreenContextTest, CreateAndDestroyFiftyTimes) {
   for (int i = 0; i < 50; ++i) {
     std::unique_ptr<OffscreenContext> context = CreateOffscreenContext();
     context->MakeCurrent();
@@ -33,7 +52,7 @@ TEST(OffscreenContextTest, CreateAndDestroyFiftyTimes) {
   }
 }
 
-TEST(OffscreenContextTest, SeveralContextsAtOnce) {
+TEST_F(OffscreenContextTest, SeveralContextsAtOnce) {
   std::vector<std::unique_ptr<OffscreenContext>> contexts;
   for (int i = 0; i < 5; ++i) contexts.push_back(CreateOffscreenContext());
   for (auto& c : contexts) c->MakeCurrent();
@@ -41,7 +60,7 @@ TEST(OffscreenContextTest, SeveralContextsAtOnce) {
   while (!contexts.empty()) contexts.pop_back();
 }
 
-TEST(OffscreenContextTest, RendererCreatedAndDestroyedRepeatedly) {
+TEST_F(OffscreenContextTest, RendererCreatedAndDestroyedRepeatedly) {
   RenderOptions options = test::SmallOptions();
   options.width = 96;
   options.height = 72;
@@ -55,7 +74,7 @@ TEST(OffscreenContextTest, RendererCreatedAndDestroyedRepeatedly) {
   }
 }
 
-TEST(OffscreenContextTest, TwoRenderersInTurnGiveTheSamePictures) {
+TEST_F(OffscreenContextTest, TwoRenderersInTurnGiveTheSamePictures) {
   Renderer a;
   Renderer b;
   const RenderOptions options = test::SmallOptions();
@@ -66,7 +85,7 @@ TEST(OffscreenContextTest, TwoRenderersInTurnGiveTheSamePictures) {
   EXPECT_EQ(a1.rgba, a2.rgba);
 }
 
-TEST(OffscreenContextTest, BackendNamesRoundTrip) {
+TEST(OffscreenContextNamesTest, BackendNamesRoundTrip) {
   for (const ContextBackend b : {ContextBackend::kAuto, ContextBackend::kOsmesa, ContextBackend::kEgl}) {
     EXPECT_EQ(ParseContextBackend(ToString(b)), b);
   }
@@ -74,17 +93,32 @@ TEST(OffscreenContextTest, BackendNamesRoundTrip) {
   EXPECT_EQ(ParseContextBackend(""), std::nullopt);
 }
 
-TEST(OffscreenContextTest, AutoTakesOsmesaFirst) {
-  ASSERT_TRUE(ContextBackendBuilt(ContextBackend::kOsmesa));
+TEST_F(OffscreenContextTest, AutoTakesOsmesaFirst) {
   EXPECT_EQ(CreateOffscreenContext(ContextBackend::kAuto)->backend(), ContextBackend::kOsmesa);
 }
 
 /// Both back ends are built here (the set-up script installs both libraries); a build with one
-/// of them only is checked by configuring with -DTOTALSIM_WITH_EGL=OFF or -DTOTALSIM_WITH_OSMESA=OFF.
+/// of them only is configured with -DTOTALSIM_WITH_EGL=OFF or -DTOTALSIM_WITH_OSMESA=OFF.
 class EglContextTest : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_TRUE(ContextBackendBuilt(ContextBackend::kEgl)); }
+  void SetUp() override { REQUIRE_BACKEND(ContextBackend::kEgl); }
 };
+
+/// The tests that need both back ends at once.
+class BothBackendsTest : public EglContextTest {
+ protected:
+  void SetUp() override {
+    EglContextTest::SetUp();
+    if (!IsSkipped() && !HasFatalFailure()) REQUIRE_BACKEND(ContextBackend::kOsmesa);
+  }
+};
+
+TEST_F(EglContextTest, AutoTakesEglWhenItIsTheOnlyOne) {
+  if (ContextBackendBuilt(ContextBackend::kOsmesa)) GTEST_SKIP() << "OSMesa is built: auto takes it";
+  EXPECT_EQ(CreateOffscreenContext(ContextBackend::kAuto)->backend(), ContextBackend::kEgl);
+  Renderer renderer;  // the default back end is auto
+  EXPECT_EQ(renderer.context().backend(), ContextBackend::kEgl);
+}
 
 TEST_F(EglContextTest, GivesACoreProfileContext) {
   const std::unique_ptr<OffscreenContext> context = CreateOffscreenContext(ContextBackend::kEgl);
@@ -93,7 +127,7 @@ TEST_F(EglContextTest, GivesACoreProfileContext) {
       << context->Description();
 }
 
-TEST_F(EglContextTest, CreateAndDestroyTwentyTimesBesideOsmesa) {
+TEST_F(BothBackendsTest, CreateAndDestroyTwentyTimesBesideOsmesa) {
   const std::unique_ptr<OffscreenContext> osmesa = CreateOffscreenContext(ContextBackend::kOsmesa);
   for (int i = 0; i < 20; ++i) {
     std::unique_ptr<OffscreenContext> egl = CreateOffscreenContext(ContextBackend::kEgl);
@@ -138,7 +172,7 @@ PictureDifference Compare(const Image& a, const Image& b) {
 // step of 64 on at most 2 % of the pixels (edges of lines and glyphs), never on flat interiors,
 // which test::kColourTol bounds in the renderer's own tests. Measured here: see the note in
 // the README (render back ends).
-TEST_F(EglContextTest, DrawsWhatOsmesaDraws) {
+TEST_F(BothBackendsTest, DrawsWhatOsmesaDraws) {
   for (const View view : {View::kTop, View::kPerspective}) {
     const RenderOptions options = test::SmallOptions(view);
     Renderer osmesa(CreateOffscreenContext(ContextBackend::kOsmesa));
