@@ -61,10 +61,19 @@ struct GridSpec {
   void Validate() const;
 };
 
+/// The beacon configurations of the paper's Fig. 5 (m): 1, the triangle (0, 1), (-0.866, -0.5),
+/// (0.866, -0.5); 2, three collinear beacons (0, 0), (-0.866, 0), (0.866, 0). Any other number
+/// gives configuration 2.
+inline BeaconTriplet PaperConfiguration(int number) {
+  if (number == 1) {
+    return {Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.866, -0.5), Eigen::Vector2d(0.866, -0.5)};
+  }
+  return {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(-0.866, 0.0), Eigen::Vector2d(0.866, 0.0)};
+}
+
 /// Everything an error map depends on. Plain data; Validate() before use.
 struct ErrorMapOptions {
-  BeaconTriplet p_WBi{Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.866, -0.5),
-                      Eigen::Vector2d(0.866, -0.5)};  ///< the paper's configuration 1 (m)
+  BeaconTriplet p_WBi = PaperConfiguration(1);  ///< the paper's configuration 1 (m)
   GridSpec grid;                                      ///< the paper's 4 m x 4 m at 2 cm
   BearingNoise noise = BearingNoise::kGaussian;
   /// Standard deviation of the Gaussian bearing noise (rad), in (0, 10 deg]. Ignored by

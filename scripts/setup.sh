@@ -12,6 +12,8 @@ packages=(
   gnuplot-nox parallel ffmpeg
   slurm-wlm munge
   clang-14 libclang-rt-14-dev llvm-14
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-setuptools python3-wheel python3-pip
+  libnlopt-dev
 )
 
 missing=()

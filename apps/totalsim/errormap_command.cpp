@@ -169,15 +169,8 @@ struct Layout {
 };
 
 Layout NamedLayout(int config) {
-  if (config == 1) {
-    return {
-        "config1",
-        "Config. 1 (triangle)",
-        {Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.866, -0.5), Eigen::Vector2d(0.866, -0.5)}};
-  }
-  return {"config2",
-          "Config. 2 (collinear)",
-          {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(-0.866, 0.0), Eigen::Vector2d(0.866, 0.0)}};
+  if (config == 1) return {"config1", "Config. 1 (triangle)", localization::PaperConfiguration(1)};
+  return {"config2", "Config. 2 (collinear)", localization::PaperConfiguration(2)};
 }
 
 /// One map to compute: a beacon layout and a noise setting.
