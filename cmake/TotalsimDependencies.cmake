@@ -29,6 +29,7 @@ find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt REQUIRED)  # libnlopt-dev: the optimizer of `totalsim place`
 if(TOTALSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -12,3 +12,4 @@ target_link_libraries(totalsim PRIVATE totalsim_triangulate_rows totalsim_locali
                                        totalsim_scenarios CLI11::CLI11 totalsim_warnings)
 target_link_libraries(totalsim PRIVATE totalsim_render)
 target_sources(totalsim PRIVATE sweep_command.cpp)
+target_sources(totalsim PRIVATE place_command.cpp)

@@ -124,5 +124,6 @@ Command AddErrormapCommand(CLI::App& root);
 Command AddRenderCommand(CLI::App& root);
 Command AddSweepCommand(CLI::App& root);
 Command AddMergeCommand(CLI::App& root);
+Command AddPlaceCommand(CLI::App& root);
 
 }  // namespace totalsim::app

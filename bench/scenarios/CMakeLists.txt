@@ -7,3 +7,7 @@ target_compile_definitions(bench_scenarios PRIVATE TOTALSIM_SOURCE_DIR="${PROJEC
 add_executable(soak soak.cpp)
 target_link_libraries(soak PRIVATE totalsim_scenarios totalsim_warnings)
 target_compile_definitions(soak PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `totalsim place` on the 4 m arena with a pillar (bench/scenarios/place_pillar.yaml).
+add_executable(bench_place place_bench.cpp)
+target_link_libraries(bench_place PRIVATE totalsim_scenarios benchmark::benchmark totalsim_warnings)
+target_compile_definitions(bench_place PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -55,6 +55,7 @@ const std::map<std::string, std::string>& ListedKeys() {
       {"render.every_s", "0 or an interval whose lower end depends on duration_s (tested below)"},
       {"render.frames", "a map {every_s: S}, 0 or an interval like render.every_s (below)"},
       {"render.overlays", "a list of words, any subset (ScenarioLoaderTest)"},
+      {"place.workspace", "a list of polygons (PlaceConfigTest)"},
   };
   return listed;
 }
