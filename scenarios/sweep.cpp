@@ -19,6 +19,7 @@
 #include <thread>
 #include <utility>
 
+#include "scenarios/executables.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/runner.hpp"
 
@@ -237,18 +238,6 @@ Stats ComputeStats(const std::vector<double>& xs) {
   s.min = *std::min_element(xs.begin(), xs.end());
   s.max = *std::max_element(xs.begin(), xs.end());
   return s;
-}
-
-std::optional<std::string> FindOnPath(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (!path) return std::nullopt;
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-  }
-  return std::nullopt;
 }
 
 /// The first lines of a tool's log, joined into one line for a message.

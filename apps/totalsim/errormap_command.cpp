@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "scenarios/executables.hpp"
 #include "apps/totalsim/command.hpp"
 #include "apps/totalsim/progress.hpp"
 #include "scenarios/run_output.hpp"
@@ -516,18 +517,7 @@ fs::path WriteFig5Script(const fs::path& dir, const std::vector<CaseResult>& res
 }
 
 /// The gnuplot executable on PATH, if any.
-std::optional<std::string> FindGnuplot() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return std::nullopt;
-  std::stringstream stream(path);
-  std::string folder;
-  while (std::getline(stream, folder, ':')) {
-    if (folder.empty()) continue;
-    const std::string candidate = folder + "/gnuplot";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return std::nullopt;
-}
+std::optional<std::string> FindGnuplot() { return scenarios::FindOnPath("gnuplot"); }
 
 /// Runs gnuplot on every script, `parallel` at a time, stderr to <script>.log. Renames the
 /// .tmp PNGs of the scripts that succeeded; returns the scripts that failed.

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "scenarios/executables.hpp"
 #include "apps/totalsim/command.hpp"
 #include "localization/error_map.hpp"
 #include "localization/validation.hpp"
@@ -244,18 +245,7 @@ std::string Quote(const std::string& text) {
   return out + "\"";
 }
 
-std::optional<std::string> FindGnuplot() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return std::nullopt;
-  std::stringstream stream(path);
-  std::string folder;
-  while (std::getline(stream, folder, ':')) {
-    if (folder.empty()) continue;
-    const std::string candidate = folder + "/gnuplot";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return std::nullopt;
-}
+std::optional<std::string> FindGnuplot() { return scenarios::FindOnPath("gnuplot"); }
 
 /// Runs gnuplot on script, its output to the log; true when it exited 0.
 bool RunGnuplot(const std::string& gnuplot, const fs::path& script, const fs::path& log) {

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "render/scene_from_scenario.hpp"
+#include "scenarios/executables.hpp"
 
 namespace totalsim::app {
 namespace {
@@ -227,23 +228,7 @@ std::optional<scenarios::RenderBackend> ParseRenderBackend(const std::string& na
   return std::nullopt;
 }
 
-bool FfmpegOnPath() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return false;
-  std::string_view rest(path);
-  while (true) {
-    const std::size_t colon = rest.find(':');
-    const std::string dir(rest.substr(0, colon));
-    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/ffmpeg";
-    struct stat info {};
-    if (::stat(candidate.c_str(), &info) == 0 && S_ISREG(info.st_mode) &&
-        ::access(candidate.c_str(), X_OK) == 0) {
-      return true;
-    }
-    if (colon == std::string_view::npos) return false;
-    rest.remove_prefix(colon + 1);
-  }
-}
+bool FfmpegOnPath() { return scenarios::FindOnPath("ffmpeg").has_value(); }
 
 void AssembleVideo(const fs::path& frames_dir, double fps, const fs::path& video_path) {
   char rate[32];
