@@ -5,3 +5,8 @@ totalsim_component(totalsim_scenarios
           physics_watchdog.cpp localization_health.cpp placement.cpp
   DEPS totalsim_sim totalsim_robot totalsim_sensor totalsim_localization nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp NLopt::nlopt)
+# Under the sanitizers the input/output code compiles at -O1 (see apps/totalsim/CMakeLists.txt):
+# parsing YAML, writing run files and tabulating sweeps compute no trajectory.
+if(TOTALSIM_SANITIZE)
+  set_source_files_properties(scenario_loader.cpp run_output.cpp sweep.cpp PROPERTIES COMPILE_OPTIONS -O1)
+endif()

@@ -13,3 +13,9 @@ target_link_libraries(totalsim PRIVATE totalsim_triangulate_rows totalsim_locali
 target_link_libraries(totalsim PRIVATE totalsim_render)
 target_sources(totalsim PRIVATE sweep_command.cpp)
 target_sources(totalsim PRIVATE place_command.cpp)
+# Under the sanitizers the command-line code compiles at -O1, as the tests do: CLI11 and JSON
+# templates at -O2 with ASan + UBSan cost 50-100 s per file, and nothing here computes a
+# trajectory (the libraries that do keep -O2, so the release and asan runs stay bit-identical).
+if(TOTALSIM_SANITIZE)
+  target_compile_options(totalsim PRIVATE -O1)
+endif()
