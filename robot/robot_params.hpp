@@ -18,7 +18,7 @@ struct RobotParams {
   double wheel_mass_kg = 0.2;          ///< each wheel (kg); (0, 100]
   Eigen::Vector3d chassis_size_m{0.30, 0.24, 0.08};  ///< box length, width, height (m); each in (0, 10]
   double chassis_clearance_m = 0.02;   ///< chassis bottom above ground (m); [0, 1]
-  double wheel_friction = 1.0;         ///< Coulomb coefficient, wheels (STACK.md: 0.2 slips); [0, 10]
+  double wheel_friction = 1.0;         ///< Coulomb coefficient, wheels (0.2 slips: 8.5 m of 10 m driven); [0, 10]
   double max_motor_torque_Nm = 2.0;    ///< per wheel motor (N m); (0, 1000]
   double max_wheel_speed_rad_s = 20.0; ///< commanded wheel speed limit (rad/s); (0, 1000]
   /// Slew limit on the commanded wheel speed (rad/s^2); 0 = none; [0, 1e6]. The default keeps
