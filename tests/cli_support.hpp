@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,6 +23,31 @@
 extern char** environ;
 
 namespace totalsim::testing {
+
+/// Starts `TOTALSIM_CLI_PATH ARGS...` with the given file actions, default SIGINT/SIGTERM
+/// handling and no blocked signal, whatever the test runner set (a background job of a script
+/// starts with SIGINT ignored). Returns posix_spawn's result (0 on success) and sets pid.
+inline int SpawnCliWithDefaultSignals(const std::vector<std::string>& args,
+                                      const posix_spawn_file_actions_t& actions, pid_t& pid) {
+  std::vector<std::string> argv_text{TOTALSIM_CLI_PATH};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults, none;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  const int spawned = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  return spawned;
+}
 
 /// A fresh, empty folder under std::filesystem::temp_directory_path(), named
 /// "<prefix>_XXXXXX" (unique, made by mkdtemp); it and its contents are removed on destruction.

@@ -58,32 +58,14 @@ class Child {
     if (::write(write_fd, fill.data(), fill.size()) != static_cast<ssize_t>(fill.size()))
       throw std::runtime_error("cannot pre-fill the pipe");
 
-    std::vector<std::string> argv_text{TOTALSIM_CLI_PATH};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argv_text) argv.push_back(a.data());
-    argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, 1, stdout_file.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, write_fd, 2);
-    // Default SIGINT/SIGTERM handling and no blocked signal, whatever the test runner set
-    // (a background job of a script starts with SIGINT ignored).
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t defaults, none;
-    sigemptyset(&defaults);
-    sigaddset(&defaults, SIGINT);
-    sigaddset(&defaults, SIGTERM);
-    sigemptyset(&none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-    const int spawned = posix_spawn(&pid_, argv[0], &actions, &attr, argv.data(), environ);
+    const int spawned = SpawnCliWithDefaultSignals(args, actions, pid_);
     posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attr);
     ::close(write_fd);
     if (spawned != 0) throw std::runtime_error("cannot start " + std::string(TOTALSIM_CLI_PATH));
   }

@@ -24,14 +24,8 @@ using ::testing::StartsWith;
 /// Closed-form geometry below is exact to rounding; 1e-12 m is far below any physical length.
 constexpr double kGeomTol = 1e-12;
 
-/// A 4 m arena, beacons on a 1 m circle, the default robot at the origin. Line numbers matter.
-constexpr const char* kBase =
-    "beacons:\n"                               // 1
-    "  - {id: 1, position: [0.0, 1.0]}\n"      // 2
-    "  - {id: 2, position: [-0.866, -0.5]}\n"  // 3
-    "  - {id: 3, position: [0.866, -0.5]}\n"   // 4
-    "controller:\n"                            // 5
-    "  waypoints: [[1.0, -1.0]]\n";            // 6
+/// The smallest valid scenario (loader_support.hpp). Line numbers matter.
+const char* const kBase = testing::kMinimalScenario;
 
 TEST(FeasibilityTest, FootprintOfTheDefaultRobotMatchesDiffDriveBody) {
   // Chassis 0.30 x 0.24 from x = -0.225 to 0.075 (axle a quarter length behind the front);

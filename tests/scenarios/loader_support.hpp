@@ -8,6 +8,16 @@
 
 namespace totalsim::scenarios::testing {
 
+/// The smallest valid scenario: only the required keys (a 4 m arena by default, beacons on a
+/// 1 m circle, the default robot at the origin). Line numbers matter to the tests that use it.
+inline constexpr const char* kMinimalScenario =
+    "beacons:\n"                               // 1
+    "  - {id: 1, position: [0.0, 1.0]}\n"      // 2
+    "  - {id: 2, position: [-0.866, -0.5]}\n"  // 3
+    "  - {id: 3, position: [0.866, -0.5]}\n"   // 4
+    "controller:\n"                            // 5
+    "  waypoints: [[1.0, -1.0]]\n";            // 6
+
 /// The message of the ScenarioError that loading yaml (with overrides) throws; "" if none.
 inline std::string LoadError(const std::string& yaml, const std::vector<Override>& overrides = {}) {
   try {

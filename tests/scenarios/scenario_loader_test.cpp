@@ -17,14 +17,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-/// The smallest valid scenario: only the required keys. Line numbers matter to the tests.
-constexpr const char* kMinimal =
-    "beacons:\n"                               // 1
-    "  - {id: 1, position: [0.0, 1.0]}\n"      // 2
-    "  - {id: 2, position: [-0.866, -0.5]}\n"  // 3
-    "  - {id: 3, position: [0.866, -0.5]}\n"   // 4
-    "controller:\n"                            // 5
-    "  waypoints: [[1.0, -1.0]]\n";            // 6
+/// The smallest valid scenario (loader_support.hpp). Line numbers matter.
+const char* const kMinimal = testing::kMinimalScenario;
 
 using testing::LoadError;
 
