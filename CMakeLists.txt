@@ -44,6 +44,7 @@ endif()
 
 # Components, bottom-up: localization is pure math on Eigen (usable on a real robot);
 # sim wraps Bullet; robot and sensor sit on sim; scenarios wires everything together.
+add_subdirectory(core)
 add_subdirectory(localization)
 add_subdirectory(sim)
 add_subdirectory(robot)

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "apps/totalsim/triangulate_rows.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
 
 namespace {

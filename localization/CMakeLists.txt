@@ -2,4 +2,4 @@
 totalsim_component(totalsim_localization
   SOURCES total.cpp total_batch.cpp baselines.cpp error_map.cpp pose_ekf.cpp beacon_localizer.cpp
           layout_quality.cpp
-  DEPS Eigen3::Eigen)
+  DEPS totalsim_core Eigen3::Eigen)

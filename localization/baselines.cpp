@@ -26,8 +26,8 @@ bool InputInvalid(const BeaconTriplet& p_WBi, const BearingTriplet& phi) {
 }
 
 /// Bearings counter-clockwise from the heading, whatever the sensor's direction.
-BearingTriplet CounterClockwise(const BearingTriplet& phi, SensorRotation rotation) {
-  if (rotation == SensorRotation::kCounterClockwise) return phi;
+BearingTriplet CounterClockwise(const BearingTriplet& phi, RotationDirection rotation) {
+  if (rotation == RotationDirection::kCounterClockwise) return phi;
   return {-phi[0], -phi[1], -phi[2]};
 }
 
@@ -57,7 +57,7 @@ TriangulationResult FromPosition(const Eigen::Vector2d& p_WB, const BeaconTriple
 
 TriangulationResult TriangulateCircleIntersection(const BeaconTriplet& p_WBi,
                                                   const BearingTriplet& phi,
-                                                  SensorRotation rotation) {
+                                                  RotationDirection rotation) {
   if (InputInvalid(p_WBi, phi)) return Status(TriangulationStatus::kInvalidInput);
   const BearingTriplet phi_ccw = CounterClockwise(phi, rotation);
 
@@ -109,7 +109,7 @@ TriangulationResult TriangulateCircleIntersection(const BeaconTriplet& p_WBi,
 }
 
 TriangulationResult TriangulateTienstra(const BeaconTriplet& p_WBi, const BearingTriplet& phi,
-                                        SensorRotation rotation) {
+                                        RotationDirection rotation) {
   if (InputInvalid(p_WBi, phi)) return Status(TriangulationStatus::kInvalidInput);
   const BearingTriplet phi_ccw = CounterClockwise(phi, rotation);
 

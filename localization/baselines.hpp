@@ -12,12 +12,12 @@ namespace totalsim::localization {
 /// (Cohen & Koss 1992 / Esteves et al. 2003 style). Heading from eq. (28) with B1.
 TriangulationResult TriangulateCircleIntersection(
     const BeaconTriplet& p_WBi, const BearingTriplet& phi,
-    SensorRotation rotation = SensorRotation::kCounterClockwise);
+    RotationDirection rotation = RotationDirection::kCounterClockwise);
 
 /// Tienstra's barycentric method: the robot position as the barycentric combination of the
 /// beacons with weights 1 / (cot(A_i) - cot(alpha_i)). Heading from eq. (28) with B1.
 TriangulationResult TriangulateTienstra(
     const BeaconTriplet& p_WBi, const BearingTriplet& phi,
-    SensorRotation rotation = SensorRotation::kCounterClockwise);
+    RotationDirection rotation = RotationDirection::kCounterClockwise);
 
 }  // namespace totalsim::localization

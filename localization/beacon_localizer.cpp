@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::localization {
 namespace {
@@ -442,7 +442,7 @@ std::optional<FixRecord> BeaconLocalizer::AddDetection(const BeaconDetection& de
     return std::nullopt;
   }
   const double phi =
-      params_.rotation == SensorRotation::kClockwise ? -detection.phi_rad : detection.phi_rad;
+      params_.rotation == RotationDirection::kClockwise ? -detection.phi_rad : detection.phi_rad;
   it->seen = true;
   it->t_s = detection.t_s;
   it->phi_rad = WrapToPi(phi);

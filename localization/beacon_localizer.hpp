@@ -17,26 +17,12 @@
 #include <string_view>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
+#include "core/measurements.hpp"
 #include "localization/pose_ekf.hpp"
 #include "localization/total.hpp"
 
 namespace totalsim::localization {
-
-/// One bearing measurement, as the sensor reports it (after its encoder and noise).
-struct BeaconDetection {
-  /// Identifier of the beacon in the BeaconMap. An unknown id is ignored (and counted).
-  int beacon_id = -1;
-  /// Time of the measurement (s), on the same clock as the odometry.
-  double t_s = std::numeric_limits<double>::quiet_NaN();
-  /// Bearing of the beacon from the robot heading at t_s (rad), counter-clockwise unless
-  /// LocalizerParams::rotation says otherwise. Any multiple of 2*pi may be added.
-  double phi_rad = std::numeric_limits<double>::quiet_NaN();
-};
-
-/// The beacon map: id -> position p_WBi in the world frame W (m). Three or more beacons, at
-/// finite and pairwise distinct positions.
-using BeaconMap = std::map<int, Eigen::Vector2d>;
 
 /// What the pose estimate is made of.
 enum class FusionMode : std::uint8_t {
@@ -100,7 +86,7 @@ struct LocalizerParams {
   bool rolling_scan_compensation = true;
   TripletSelection triplet_selection = TripletSelection::kMinInvAbsD;
   /// Direction in which the sensor measures bearings (clockwise bearings are negated).
-  SensorRotation rotation = SensorRotation::kCounterClockwise;
+  RotationDirection rotation = RotationDirection::kCounterClockwise;
   /// Odometry noise model of the prediction (and of the shift of a fix to the filter time).
   OdometryNoise odometry_noise;
   /// When true the estimate starts at initial_pose_W (the pose X_WB at the first odometry

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::localization {
 namespace {
@@ -212,7 +212,7 @@ ErrorStats Evaluate(const MapContext& context, const Eigen::Vector2d& p_WB,
   context.solver.SolveBatch(BearingBatch{{phi1, n}, {phi2, n}, {phi3, n}},
                             PoseBatch{s.x, s.y, s.theta, s.inv_abs_d, s.status});
 
-  const double sign = o.solver.rotation == SensorRotation::kCounterClockwise ? 1.0 : -1.0;
+  const double sign = o.solver.rotation == RotationDirection::kCounterClockwise ? 1.0 : -1.0;
   PositionAndB1Errors(p_WB.x(), p_WB.y(), beacons[0].x(), beacons[0].y(), sign, s.x.data(),
                       s.y.data(), phi1, s.d.data(), s.theta_b1.data(), n);
   const double* d = s.d.data();

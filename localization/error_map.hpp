@@ -18,7 +18,7 @@
 #include <string_view>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
 
 namespace totalsim::localization {

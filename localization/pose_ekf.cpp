@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::localization {
 namespace {

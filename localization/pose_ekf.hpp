@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::localization {
 

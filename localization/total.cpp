@@ -82,7 +82,7 @@ void TotalOptions::Validate() const {
         "TotalOptions.heading = " + EnumValue(static_cast<std::uint8_t>(heading)) +
         ": must be kFirstBeacon, kCircularMean or kDistanceWeightedMean");
   }
-  if (rotation != SensorRotation::kCounterClockwise && rotation != SensorRotation::kClockwise) {
+  if (rotation != RotationDirection::kCounterClockwise && rotation != RotationDirection::kClockwise) {
     throw std::invalid_argument(
         "TotalOptions.rotation = " + EnumValue(static_cast<std::uint8_t>(rotation)) +
         ": must be kCounterClockwise or kClockwise");
@@ -146,7 +146,7 @@ namespace {
     const detail::BeaconFrame& frame, const TotalOptions& options, const BearingTriplet& phi) {
   // A clockwise sensor measures -phi (paper III-B: the sign of every cot changes).
   double p1 = phi[0], p2 = phi[1], p3 = phi[2];
-  if (options.rotation == SensorRotation::kClockwise) p1 = -p1, p2 = -p2, p3 = -p3;
+  if (options.rotation == RotationDirection::kClockwise) p1 = -p1, p2 = -p2, p3 = -p3;
   // The rounding the bearings carry, from their magnitudes as given (before any reduction).
   const double tau = detail::LineThreshold(p1, p2, p3);
   // One test for the common case: the sum of the magnitudes (NaN or infinite if any bearing is)
@@ -232,12 +232,12 @@ TriangulationResult Triangulate(const BeaconTriplet& p_WBi, const BearingTriplet
 }
 
 BearingTriplet ExactBearings(const BeaconTriplet& p_WBi, const Pose2& X_WB,
-                             SensorRotation rotation) {
+                             RotationDirection rotation) {
   BearingTriplet phi{};
   for (std::size_t i = 0; i < 3; ++i) {
     const Eigen::Vector2d v = p_WBi[i] - X_WB.p;
     const double ccw = std::atan2(v.y(), v.x()) - X_WB.theta;
-    phi[i] = WrapToPi(rotation == SensorRotation::kClockwise ? -ccw : ccw);
+    phi[i] = WrapToPi(rotation == RotationDirection::kClockwise ? -ccw : ccw);
   }
   return phi;
 }

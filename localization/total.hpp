@@ -16,7 +16,8 @@
 #include <string_view>
 
 #include "localization/detail/beacon_frame.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
+#include "core/measurements.hpp"
 
 namespace totalsim::localization {
 
@@ -46,9 +47,6 @@ enum class HeadingEstimator : std::uint8_t {
   kDistanceWeightedMean,
 };
 
-/// Direction in which the sensor measures bearings.
-enum class SensorRotation : std::uint8_t { kCounterClockwise, kClockwise };
-
 /// Options of the triangulation. Plain data; call Validate() after filling it by hand.
 struct TotalOptions {
   SingularityStrategy singularity = SingularityStrategy::kExactLimit;
@@ -56,7 +54,7 @@ struct TotalOptions {
   /// Must be finite and > 0.
   double cot_clamp = 1e8;
   HeadingEstimator heading = HeadingEstimator::kDistanceWeightedMean;
-  SensorRotation rotation = SensorRotation::kCounterClockwise;
+  RotationDirection rotation = RotationDirection::kCounterClockwise;
 
   /// Throws std::invalid_argument naming the field, its value and the allowed range.
   void Validate() const;
@@ -135,6 +133,6 @@ TriangulationResult Triangulate(const BeaconTriplet& p_WBi, const BearingTriplet
 /// given measuring direction. The inverse problem of Triangulate(); used by tests, the error
 /// maps and the simulated sensor.
 BearingTriplet ExactBearings(const BeaconTriplet& p_WBi, const Pose2& X_WB,
-                             SensorRotation rotation = SensorRotation::kCounterClockwise);
+                             RotationDirection rotation = RotationDirection::kCounterClockwise);
 
 }  // namespace totalsim::localization

@@ -150,7 +150,7 @@ void TotalSolver::SolveBatch(const BearingBatch& bearings, const PoseBatch& pose
   if (options_.heading == HeadingEstimator::kCircularMean) kernel = &KernelCircularMean;
   if (options_.heading == HeadingEstimator::kDistanceWeightedMean) kernel = &KernelDistanceWeighted;
   const bool exact = options_.singularity == SingularityStrategy::kExactLimit;
-  const KernelParams params{frame_, options_.rotation == SensorRotation::kClockwise ? -1.0 : 1.0,
+  const KernelParams params{frame_, options_.rotation == RotationDirection::kClockwise ? -1.0 : 1.0,
                             exact ? std::numeric_limits<double>::infinity() : options_.cot_clamp,
                             exact};
 

@@ -36,7 +36,7 @@ if(NOT pybind11_FOUND)
 endif()
 
 # The static libraries go into a shared object: position-independent code throughout.
-set_target_properties(totalsim_localization totalsim_sim totalsim_robot totalsim_sensor
+set_target_properties(totalsim_core totalsim_localization totalsim_sim totalsim_robot totalsim_sensor
                       totalsim_scenarios totalsim_render
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -29,9 +29,9 @@
 
 #include "apps/totalsim/render_observer.hpp"
 #include "localization/error_map.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/runner.hpp"
 #include "scenarios/scenario_loader.hpp"
@@ -79,7 +79,7 @@ void TranslateErrors(std::exception_ptr p) {
     SetError(g_validation_error, e.what(), e.field());
   } catch (const sc::SweepError& e) {
     SetError(g_validation_error, e.what(), "");
-  } catch (const sc::OutputError& e) {
+  } catch (const totalsim::OutputError& e) {
     SetError(g_output_error, e.what(), "");
   } catch (const sc::RunInterrupted& e) {
     PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
@@ -139,7 +139,7 @@ TriangulateResult Triangulate(const py::object& beacons_in, const py::object& be
                           " beacon sets for " + std::to_string(n) + " bearing triplets");
   }
   loc::TotalOptions options;
-  if (clockwise) options.rotation = loc::SensorRotation::kClockwise;
+  if (clockwise) options.rotation = totalsim::RotationDirection::kClockwise;
 
   TriangulateResult r{py::array_t<double>(n), py::array_t<double>(n), py::array_t<double>(n),
                       py::array_t<double>(n), py::array_t<std::uint8_t>(n)};
@@ -378,7 +378,7 @@ class TemporaryDirectory {
  public:
   TemporaryDirectory() {
     std::string pattern = (fs::temp_directory_path() / "totalsim-py-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw sc::OutputError("cannot create a temporary directory");
+    if (!::mkdtemp(pattern.data())) throw totalsim::OutputError("cannot create a temporary directory");
     path_ = pattern;
   }
   ~TemporaryDirectory() {

@@ -15,7 +15,7 @@ endif()
 totalsim_component(totalsim_render
   SOURCES camera.cpp example_scene.cpp font_atlas.cpp gl_entry_points.cpp mesh_builder.cpp
           offscreen_context.cpp png_io.cpp renderer.cpp scene.cpp ${_backend_sources}
-  DEPS Eigen3::Eigen
+  DEPS totalsim_core Eigen3::Eigen
   PRIVATE_DEPS ${_backend_deps} PkgConfig::FREETYPE PNG::PNG)
 target_compile_definitions(totalsim_render PRIVATE
   TOTALSIM_HAVE_OSMESA=$<BOOL:${TOTALSIM_HAVE_OSMESA}> TOTALSIM_HAVE_EGL=$<BOOL:${TOTALSIM_HAVE_EGL}>)

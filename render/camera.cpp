@@ -32,13 +32,13 @@ Bounds3 SceneBounds(const SceneDescription& scene) {
       scene.arena.size_m / 2.0 + Eigen::Vector2d::Constant(scene.arena.wall_thickness_m);
   b.Add({-half.x(), -half.y(), 0.0});
   b.Add({half.x(), half.y(), scene.arena.wall_height_m});
-  for (const sim::BeaconConfig& beacon : scene.beacons) {
+  for (const BeaconConfig& beacon : scene.beacons) {
     b.Add({beacon.p_W.x() - beacon.radius_m, beacon.p_W.y() - beacon.radius_m, 0.0});
     b.Add({beacon.p_W.x() + beacon.radius_m, beacon.p_W.y() + beacon.radius_m, beacon.height_m});
   }
-  for (const sim::ObstacleConfig& o : scene.arena.obstacles) {
+  for (const ObstacleConfig& o : scene.arena.obstacles) {
     const double r =
-        o.type == sim::ObstacleConfig::Type::kCylinder ? o.radius_m : o.size_m.norm() / 2.0;
+        o.type == ObstacleConfig::Type::kCylinder ? o.radius_m : o.size_m.norm() / 2.0;
     b.Add({o.p_W.x() - r, o.p_W.y() - r, 0.0});
     b.Add({o.p_W.x() + r, o.p_W.y() + r, o.height_m});
   }
@@ -146,10 +146,10 @@ Camera PerspectiveCamera(const SceneDescription& scene, const RenderOptions& opt
     corners.push_back({(i & 1) ? b.hi.x() : b.lo.x(), (i & 2) ? b.hi.y() : b.lo.y(), 0.0});
     corners.push_back({sx * wall.x(), sy * wall.y(), scene.arena.wall_height_m});
   }
-  for (const sim::BeaconConfig& beacon : scene.beacons) {
+  for (const BeaconConfig& beacon : scene.beacons) {
     corners.push_back({beacon.p_W.x(), beacon.p_W.y(), beacon.height_m});
   }
-  for (const sim::ObstacleConfig& o : scene.arena.obstacles) {
+  for (const ObstacleConfig& o : scene.arena.obstacles) {
     corners.push_back({o.p_W.x(), o.p_W.y(), o.height_m});
   }
   double near_m = 1e300;

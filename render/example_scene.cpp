@@ -48,21 +48,21 @@ SceneDescription SquareLoopScene() {
   scene.arena.size_m = {4.0, 4.0};
   scene.arena.wall_height_m = 0.3;
   scene.arena.wall_thickness_m = 0.05;
-  sim::ObstacleConfig box;
-  box.type = sim::ObstacleConfig::Type::kBox;
+  ObstacleConfig box;
+  box.type = ObstacleConfig::Type::kBox;
   box.p_W = {1.45, 1.45};
   box.size_m = {0.4, 0.25};
   box.height_m = 0.35;
   box.yaw_rad = 0.5;
-  sim::ObstacleConfig cylinder;
-  cylinder.type = sim::ObstacleConfig::Type::kCylinder;
+  ObstacleConfig cylinder;
+  cylinder.type = ObstacleConfig::Type::kCylinder;
   cylinder.p_W = {-1.5, -1.45};
   cylinder.radius_m = 0.15;
   cylinder.height_m = 0.4;
   scene.arena.obstacles = {box, cylinder};
   const Eigen::Vector2d beacons[3] = {{0.0, 1.0}, {-0.866, -0.5}, {0.866, -0.5}};
   for (int i = 0; i < 3; ++i) {
-    sim::BeaconConfig b;
+    BeaconConfig b;
     b.id = i + 1;
     b.p_W = beacons[i];
     scene.beacons.push_back(b);

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::render::detail {
 namespace {

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::render {
 namespace {

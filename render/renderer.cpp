@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "render/detail/font_atlas.hpp"
 #include "render/detail/gl.hpp"
 #include "render/detail/mesh_builder.hpp"
@@ -512,8 +512,8 @@ struct Renderer::Impl {
     AddFloor(scene, options, true);
     for (const auto& [c, size] : Walls(scene)) ground.FlatRect(c, size, 0, 0, Style::kWall);
     const double edge = M(kEdgeWidth);
-    for (const sim::ObstacleConfig& o : scene.arena.obstacles) {
-      if (o.type == sim::ObstacleConfig::Type::kCylinder) {
+    for (const ObstacleConfig& o : scene.arena.obstacles) {
+      if (o.type == ObstacleConfig::Type::kCylinder) {
         const int seg = detail::CircleSegments(o.radius_m * output_ppm * ss);
         ground.FlatDisc(o.p_W, o.radius_m, 0, seg, Style::kObstacleEdge);
         ground.FlatDisc(o.p_W, std::max(0.0, o.radius_m - edge), 0, seg, Style::kObstacle);
@@ -557,7 +557,7 @@ struct Renderer::Impl {
     }
     AddRejected(frame, options, &markers);
 
-    for (const sim::BeaconConfig& b : scene.beacons) {
+    for (const BeaconConfig& b : scene.beacons) {
       const double r = std::max(b.radius_m, M(kBeaconMinRadius));
       const int seg = detail::CircleSegments((r + edge) * output_ppm * ss);
       markers.FlatDisc(b.p_W, r + M(1.6), 0, seg, Style::kMarkerEdge);
@@ -571,8 +571,8 @@ struct Renderer::Impl {
     for (const auto& [c, size] : Walls(scene)) {
       solids.Box(c, 0, {size.x(), size.y(), scene.arena.wall_height_m}, 0, Style::kWall3d);
     }
-    for (const sim::ObstacleConfig& o : scene.arena.obstacles) {
-      if (o.type == sim::ObstacleConfig::Type::kCylinder) {
+    for (const ObstacleConfig& o : scene.arena.obstacles) {
+      if (o.type == ObstacleConfig::Type::kCylinder) {
         ground.FlatDisc(o.p_W, o.radius_m * 1.15, 0, 48, Style::kShadow);
         solids.Cylinder({o.p_W.x(), o.p_W.y(), 0}, {o.p_W.x(), o.p_W.y(), o.height_m}, o.radius_m,
                         48, Style::kObstacle);
@@ -618,7 +618,7 @@ struct Renderer::Impl {
       solids.Cylinder({p0.x(), p0.y(), z}, {p1.x(), p1.y(), z}, M(kRayWidth) / 2.0, 8,
                       Style::kSensorRay);
     }
-    for (const sim::BeaconConfig& b : scene.beacons) {
+    for (const BeaconConfig& b : scene.beacons) {
       const double r = std::max(b.radius_m, M(4.0));
       ground.FlatDisc(b.p_W, r * 2.2, 0, 32, Style::kShadow);
       solids.Cylinder({b.p_W.x(), b.p_W.y(), 0}, {b.p_W.x(), b.p_W.y(), b.height_m}, r, 32,
@@ -662,7 +662,7 @@ struct Renderer::Impl {
     if (!options.overlays.beacon_labels) return;
     const int px = FontPx(kLabelPx);
     const detail::FontMetrics fm = font.Metrics(FontFace::kBold, px);
-    for (const sim::BeaconConfig& b : scene.beacons) {
+    for (const BeaconConfig& b : scene.beacons) {
       const std::string text = BeaconLabel(b.id);
       const double w = MeasureText(text, FontFace::kBold, px) + U(6.0);
       const double h = fm.ascender - fm.descender + U(3.0);
@@ -773,7 +773,7 @@ struct Renderer::Impl {
       }
       constexpr std::size_t kMaxBeaconRows = 8;
       for (std::size_t i = 0; i < scene.beacons.size() && i < kMaxBeaconRows; ++i) {
-        const sim::BeaconConfig& b = scene.beacons[i];
+        const BeaconConfig& b = scene.beacons[i];
         const std::string label = BeaconLabel(b.id) + "  (" + FormatNumber(b.p_W.x(), 2) + ", " +
                                   FormatNumber(b.p_W.y(), 2) + ") m";
         entry(label, [&](double x, double m) {

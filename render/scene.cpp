@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::render {
 namespace {
@@ -45,12 +45,12 @@ void SceneDescription::Validate() const {
   RequireInRange("arena.wall_height_m", arena.wall_height_m, 0.0, 100.0, true);
   RequireInRange("arena.wall_thickness_m", arena.wall_thickness_m, 0.0, 10.0, true);
   for (std::size_t i = 0; i < arena.obstacles.size(); ++i) {
-    const sim::ObstacleConfig& o = arena.obstacles[i];
+    const ObstacleConfig& o = arena.obstacles[i];
     const std::string f = "arena.obstacles[" + std::to_string(i) + "]";
     RequireFinite2(f + ".p_W", o.p_W);
     RequireInRange(f + ".height_m", o.height_m, 0.0, 100.0, true);
     RequireFinite(f + ".yaw_rad", o.yaw_rad);
-    if (o.type == sim::ObstacleConfig::Type::kCylinder) {
+    if (o.type == ObstacleConfig::Type::kCylinder) {
       RequireInRange(f + ".radius_m", o.radius_m, 0.0, 100.0, true);
     } else {
       RequireInRange(f + ".size_m.x", o.size_m.x(), 0.0, 100.0, true);

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "localization/geometry.hpp"
-#include "sim/world_config.hpp"
+#include "core/geometry.hpp"
+#include "core/world_description.hpp"
 
 namespace totalsim::render {
 
@@ -30,8 +30,8 @@ struct RobotGeometry {
 
 /// The static world of a run: arena (size, walls, obstacles), beacons and robot shape.
 struct SceneDescription {
-  sim::ArenaConfig arena;                  ///< walls around arena.size_m, obstacles inside
-  std::vector<sim::BeaconConfig> beacons;  ///< any number; colour and label by id
+  ArenaConfig arena;                  ///< walls around arena.size_m, obstacles inside
+  std::vector<BeaconConfig> beacons;  ///< any number; colour and label by id
   RobotGeometry robot;
   /// Checks every field (sizes positive and finite, positions finite).
   void Validate() const;

@@ -3,4 +3,4 @@
 totalsim_component(totalsim_robot
   SOURCES robot_params.cpp robot.cpp wheel_encoder.cpp odometry.cpp diff_drive_kinematics.cpp
           waypoint_follower.cpp
-  DEPS totalsim_sim Eigen3::Eigen)
+  DEPS totalsim_sim totalsim_core Eigen3::Eigen)

@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::robot {
 

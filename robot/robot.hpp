@@ -20,7 +20,7 @@
 
 #include <cstdint>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "robot/diff_drive_kinematics.hpp"
 #include "robot/odometry.hpp"
 #include "robot/robot_params.hpp"

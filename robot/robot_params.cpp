@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::robot {
 

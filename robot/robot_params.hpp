@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::robot {
 

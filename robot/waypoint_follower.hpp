@@ -11,7 +11,7 @@
 
 #include <cstddef>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "robot/diff_drive_kinematics.hpp"
 #include "robot/robot_params.hpp"
 

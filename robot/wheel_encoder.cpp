@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::robot {
 

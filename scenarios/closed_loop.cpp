@@ -90,9 +90,9 @@ class KidnapObserver final : public RunObserver {
   Pose2 to_W_;
 };
 
-localization::BeaconMap MapOf(const Scenario& scenario) {
-  localization::BeaconMap map;
-  for (const sim::BeaconConfig& b : scenario.beacons) map.emplace(b.id, b.p_W);
+BeaconMap MapOf(const Scenario& scenario) {
+  BeaconMap map;
+  for (const BeaconConfig& b : scenario.beacons) map.emplace(b.id, b.p_W);
   return map;
 }
 
@@ -233,10 +233,10 @@ class ClosedLoopObserver final : public RunObserver {
     for (std::string& line : health_.NeverSeenCauses()) summary.failures.push_back(std::move(line));
   }
 
-  void Ingest(const RunState& state, std::span<const localization::BeaconDetection> detections) {
+  void Ingest(const RunState& state, std::span<const BeaconDetection> detections) {
     (void)state;
     for (int id : sensor_.missed_beacon_ids()) health_.OnMissed(id);
-    for (const localization::BeaconDetection& d : detections) {
+    for (const BeaconDetection& d : detections) {
       health_.OnDetection(d);
       const std::optional<localization::FixRecord> fix = localizer_.AddDetection(d);
       if (!fix || !fix->result.ok()) continue;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace totalsim::scenarios {
@@ -51,12 +51,12 @@ double BoundingRadius(const RobotFootprint& f, const Eigen::Vector2d& p) {
   return r;
 }
 
-double ObstacleRadius(const sim::ObstacleConfig& o) {
-  return o.type == sim::ObstacleConfig::Type::kCylinder ? o.radius_m : 0.5 * o.size_m.norm();
+double ObstacleRadius(const ObstacleConfig& o) {
+  return o.type == ObstacleConfig::Type::kCylinder ? o.radius_m : 0.5 * o.size_m.norm();
 }
 
-bool Overlaps(const RobotFootprint& f, const sim::ObstacleConfig& o) {
-  if (o.type == sim::ObstacleConfig::Type::kCylinder) {
+bool Overlaps(const RobotFootprint& f, const ObstacleConfig& o) {
+  if (o.type == ObstacleConfig::Type::kCylinder) {
     const Disc c = CylinderFootprint(o);
     return std::any_of(f.rects.begin(), f.rects.end(),
                        [&](const OrientedRect& r) { return Overlaps(r, c); }) ||
@@ -75,7 +75,7 @@ bool Overlaps(const RobotFootprint& f, const Disc& c) {
          std::any_of(f.discs.begin(), f.discs.end(), [&](const Disc& d) { return Overlaps(d, c); });
 }
 
-std::string DescribeBeacon(const sim::BeaconConfig& b, std::size_t index) {
+std::string DescribeBeacon(const BeaconConfig& b, std::size_t index) {
   return "beacon " + std::to_string(b.id) + " (beacons[" + std::to_string(index) + "] at " +
          Point(b.p_W) + ", radius " + Value(b.radius_m) + " m)";
 }
@@ -155,28 +155,28 @@ bool Overlaps(const Disc& a, const Disc& b) {
   return d < a.radius_m + b.radius_m - kTouch || d <= kTouch;
 }
 
-OrientedRect BoxFootprint(const sim::ObstacleConfig& box) {
+OrientedRect BoxFootprint(const ObstacleConfig& box) {
   return {box.p_W, 0.5 * box.size_m, box.yaw_rad};
 }
 
-Disc CylinderFootprint(const sim::ObstacleConfig& cylinder) {
+Disc CylinderFootprint(const ObstacleConfig& cylinder) {
   return {cylinder.p_W, cylinder.radius_m};
 }
 
-std::string DescribeObstacle(const sim::ObstacleConfig& o) {
-  if (o.type == sim::ObstacleConfig::Type::kCylinder) {
+std::string DescribeObstacle(const ObstacleConfig& o) {
+  if (o.type == ObstacleConfig::Type::kCylinder) {
     return "cylinder at " + Point(o.p_W) + ", radius " + Value(o.radius_m) + " m";
   }
   return "box at " + Point(o.p_W) + ", " + Value(o.size_m.x()) + " x " + Value(o.size_m.y()) +
          " m, yaw " + Mm(RadToDeg(o.yaw_rad)) + " deg";
 }
 
-FootprintChecker::FootprintChecker(const robot::RobotParams& robot, const sim::ArenaConfig& arena,
-                                   const std::vector<sim::BeaconConfig>& beacons, double max_tests)
+FootprintChecker::FootprintChecker(const robot::RobotParams& robot, const ArenaConfig& arena,
+                                   const std::vector<BeaconConfig>& beacons, double max_tests)
     : robot_(robot), arena_(arena), beacons_(beacons), max_tests_(max_tests) {
   by_x_.reserve(arena.obstacles.size());
   for (std::size_t i = 0; i < arena.obstacles.size(); ++i) {
-    const sim::ObstacleConfig& o = arena.obstacles[i];
+    const ObstacleConfig& o = arena.obstacles[i];
     by_x_.push_back({o.p_W.x(), o.p_W.y(), ObstacleRadius(o), i});
     max_obstacle_radius_m_ = std::max(max_obstacle_radius_m_, by_x_.back().radius_m);
   }
@@ -276,12 +276,12 @@ void ValidateFeasibility(const Scenario& s) {
 
   // Beacons first: a beacon on the robot's start is named as such below.
   for (std::size_t i = 0; i < s.beacons.size(); ++i) {
-    const sim::BeaconConfig& b = s.beacons[i];
+    const BeaconConfig& b = s.beacons[i];
     const std::string field = "beacons[" + std::to_string(i) + "].p_W";
     const std::string self = "beacon " + std::to_string(b.id) + " at " + Point(b.p_W) +
                              ", radius " + Value(b.radius_m) + " m, ";
     for (std::size_t j = 0; j < i; ++j) {
-      const sim::BeaconConfig& other = s.beacons[j];
+      const BeaconConfig& other = s.beacons[j];
       const double distance = (b.p_W - other.p_W).norm();
       if (Overlaps(Disc{b.p_W, b.radius_m}, Disc{other.p_W, other.radius_m})) {
         throw ValidationError(field, field + ": " + self + "overlaps " + DescribeBeacon(other, j) +

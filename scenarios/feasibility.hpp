@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "robot/robot_params.hpp"
-#include "sim/world_config.hpp"
+#include "core/world_description.hpp"
 
 namespace totalsim::scenarios {
 
@@ -62,11 +62,11 @@ bool Overlaps(const OrientedRect& a, const Disc& b);
 bool Overlaps(const Disc& a, const Disc& b);
 
 /// The top view of an obstacle: a disc (cylinder) or an oriented rectangle (box).
-OrientedRect BoxFootprint(const sim::ObstacleConfig& box);
-Disc CylinderFootprint(const sim::ObstacleConfig& cylinder);
+OrientedRect BoxFootprint(const ObstacleConfig& box);
+Disc CylinderFootprint(const ObstacleConfig& cylinder);
 
 /// "cylinder at (1, 0), radius 0.1 m" or "box at (1, 0), 0.2 x 0.6 m, yaw 30 deg".
-std::string DescribeObstacle(const sim::ObstacleConfig& obstacle);
+std::string DescribeObstacle(const ObstacleConfig& obstacle);
 
 /// Most (pose, obstacle) pairs close enough to need an exact footprint test that one checker
 /// does: 1e7, about 0.5 s. Only a scene that crowds thousands of obstacles around thousands of
@@ -80,8 +80,8 @@ class FootprintChecker {
  public:
   /// The references must outlive the checker. robot must be valid (RobotParams::Validate).
   /// max_tests bounds the exact tests (kMaxFootprintTests; smaller in tests).
-  FootprintChecker(const robot::RobotParams& robot, const sim::ArenaConfig& arena,
-                   const std::vector<sim::BeaconConfig>& beacons,
+  FootprintChecker(const robot::RobotParams& robot, const ArenaConfig& arena,
+                   const std::vector<BeaconConfig>& beacons,
                    double max_tests = kMaxFootprintTests);
 
   /// Why the robot cannot stand at X_WB: its footprint reaches through an inner wall, or
@@ -99,8 +99,8 @@ class FootprintChecker {
                                                  const Disc& bound) const;
 
   const robot::RobotParams& robot_;
-  const sim::ArenaConfig& arena_;
-  const std::vector<sim::BeaconConfig>& beacons_;
+  const ArenaConfig& arena_;
+  const std::vector<BeaconConfig>& beacons_;
   /// Obstacle indices sorted by the x of their centre, and the largest bounding radius.
   struct Entry {
     double x, y, radius_m;  ///< centre and bounding radius (m)

@@ -52,9 +52,9 @@ std::string OccluderName(const std::pair<int, int>& key) {
 }
 
 /// Whether p_W lies inside the footprint of obstacle o.
-bool InsideObstacle(const sim::ObstacleConfig& o, const Eigen::Vector2d& p_W) {
+bool InsideObstacle(const ObstacleConfig& o, const Eigen::Vector2d& p_W) {
   const Eigen::Vector2d d = p_W - o.p_W;
-  if (o.type == sim::ObstacleConfig::Type::kCylinder) return d.norm() < o.radius_m;
+  if (o.type == ObstacleConfig::Type::kCylinder) return d.norm() < o.radius_m;
   const double c = std::cos(o.yaw_rad);
   const double s = std::sin(o.yaw_rad);
   const Eigen::Vector2d d_O(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
@@ -68,7 +68,7 @@ nlohmann::json TimeOrNull(double t_s) {
 }  // namespace
 
 PassPrediction PredictPass(const sim::World& world, const sensor::SensorParams& sensor,
-                           const Eigen::Vector3d& p_WS, const sim::BeaconConfig& beacon) {
+                           const Eigen::Vector3d& p_WS, const BeaconConfig& beacon) {
   PassPrediction prediction;
   const Eigen::Vector2d d_W = beacon.p_W - p_WS.head<2>();
   prediction.distance_m = d_W.norm();
@@ -100,7 +100,7 @@ LocalizationHealth::LocalizationHealth(const Scenario& scenario)
       max_bearing_age_s_(scenario.localization.max_bearing_age_s),
       fuses_fixes_(scenario.localization.fusion != localization::FusionMode::kOdometryOnly),
       min_fixes_override_(scenario.expect.min_fixes_accepted) {
-  for (const sim::BeaconConfig& b : scenario.beacons) {
+  for (const BeaconConfig& b : scenario.beacons) {
     index_of_id_.emplace(b.id, beacons_.size());
     Beacon beacon;
     beacon.config = b;
@@ -129,7 +129,7 @@ void LocalizationHealth::Evaluate(const sim::World& world, const sensor::BeaconS
   const Eigen::Vector3d p_WS = sensor.TurretPosition(X_WB_true);
   const double psi = sensor.TurretAngleAt(t_s);
   const double turret_rate_rad_s = kTwoPi * sensor_.rotation_hz;
-  const bool ccw = sensor_.direction == sensor::TurretDirection::kCcw;
+  const bool ccw = sensor_.direction == RotationDirection::kCounterClockwise;
   for (std::size_t i = 0; i < beacons_.size(); ++i) {
     Beacon& b = beacons_[i];
     const PassPrediction p = PredictPass(world, sensor_, p_WS, b.config);
@@ -191,7 +191,7 @@ void LocalizationHealth::CountPass(const PendingPass& pass) {
   b.recent_passes_t_s.push_back(pass.t_s);
 }
 
-void LocalizationHealth::OnDetection(const localization::BeaconDetection& detection) {
+void LocalizationHealth::OnDetection(const BeaconDetection& detection) {
   const auto it = index_of_id_.find(detection.beacon_id);
   if (it == index_of_id_.end()) return;
   Beacon& b = beacons_[it->second];
@@ -321,7 +321,7 @@ std::string LocalizationHealth::Cause(const Beacon& b) const {
       return "hidden by a wall";
     case sim::HitKind::kObstacle: {
       const auto i = static_cast<std::size_t>(occluder.second);
-      const sim::ObstacleConfig& o = arena_.obstacles.at(i);
+      const ObstacleConfig& o = arena_.obstacles.at(i);
       const std::string name = "obstacle " + std::to_string(i);
       if (InsideObstacle(o, b.config.p_W)) {
         return "it stands inside " + name +
@@ -334,7 +334,7 @@ std::string LocalizationHealth::Cause(const Beacon& b) const {
       const std::string name = "beacon " + std::to_string(occluder.second);
       const auto it = index_of_id_.find(occluder.second);
       if (it != index_of_id_.end()) {
-        const sim::BeaconConfig& other = beacons_[it->second].config;
+        const BeaconConfig& other = beacons_[it->second].config;
         if ((other.p_W - b.config.p_W).norm() < other.radius_m + b.config.radius_m) {
           return "it overlaps " + name;
         }

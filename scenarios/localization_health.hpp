@@ -41,7 +41,7 @@
 #include <vector>
 
 #include "localization/beacon_localizer.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "scenarios/scenario.hpp"
 #include "sensor/beacon_sensor.hpp"
 #include "sim/world.hpp"
@@ -69,7 +69,7 @@ struct PassPrediction {
 /// Predicts the pass of beacon from the turret axis p_WS (m, z = beam height), as the
 /// class comment says.
 PassPrediction PredictPass(const sim::World& world, const sensor::SensorParams& sensor,
-                           const Eigen::Vector3d& p_WS, const sim::BeaconConfig& beacon);
+                           const Eigen::Vector3d& p_WS, const BeaconConfig& beacon);
 
 class LocalizationHealth {
  public:
@@ -83,7 +83,7 @@ class LocalizationHealth {
   void OnStep(const sim::World& world, const sensor::BeaconSensor& sensor, double t_s,
               const Pose2& X_WB_true);
   /// A detection the sensor reported / a pass it dropped by miss_probability.
-  void OnDetection(const localization::BeaconDetection& detection);
+  void OnDetection(const BeaconDetection& detection);
   void OnMissed(int beacon_id);
 
   std::int64_t revolutions_evaluated() const { return revolutions_; }
@@ -112,7 +112,7 @@ class LocalizationHealth {
 
  private:
   struct Beacon {
-    sim::BeaconConfig config;
+    BeaconConfig config;
     std::int64_t detections = 0;
     double first_seen_t_s = std::numeric_limits<double>::quiet_NaN();
     double last_seen_t_s = std::numeric_limits<double>::quiet_NaN();
@@ -142,7 +142,7 @@ class LocalizationHealth {
   bool OutsideArena(const Eigen::Vector2d& p_W) const;
 
   sensor::SensorParams sensor_;
-  sim::ArenaConfig arena_;
+  ArenaConfig arena_;
   double max_bearing_age_s_;
   bool fuses_fixes_;
   std::optional<double> min_fixes_override_;

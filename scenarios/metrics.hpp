@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::scenarios {
 

@@ -28,7 +28,7 @@
 #include <optional>
 #include <string>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace totalsim::scenarios {

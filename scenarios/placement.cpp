@@ -17,7 +17,7 @@
 
 #include "localization/error_map.hpp"
 #include "localization/layout_quality.hpp"
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "scenarios/closed_loop.hpp"
 #include "scenarios/feasibility.hpp"
 #include "scenarios/localization_health.hpp"
@@ -126,9 +126,9 @@ PlacementProblem::PlacementProblem(const Scenario& scenario, std::optional<int> 
   if (static_cast<std::size_t>(count) < start_.size())
     start_.resize(static_cast<std::size_t>(count));
   int next_id = 0;
-  for (const sim::BeaconConfig& b : start_) next_id = std::max(next_id, b.id + 1);
+  for (const BeaconConfig& b : start_) next_id = std::max(next_id, b.id + 1);
   while (static_cast<std::size_t>(count) > start_.size()) {
-    sim::BeaconConfig b = start_.back();
+    BeaconConfig b = start_.back();
     b.id = next_id++;
     start_.push_back(b);
   }
@@ -140,7 +140,7 @@ PlacementProblem::PlacementProblem(const Scenario& scenario, std::optional<int> 
 
   const double step = place.grid_step_m;
   if (place.workspace.empty()) {
-    const std::vector<sim::BeaconConfig> no_beacons;
+    const std::vector<BeaconConfig> no_beacons;
     const FootprintChecker checker(scenario.robot, scenario.arena, no_beacons);
     const Eigen::Vector2d half = 0.5 * scenario.arena.size_m;
     const std::vector<double> xs = CellCentres(-half.x(), half.x(), step);
@@ -236,8 +236,8 @@ double PlacementProblem::RegionParameter(const Eigen::Vector2d& p_W, double radi
   return u >= 1.0 ? 0.0 : u;
 }
 
-std::vector<sim::BeaconConfig> PlacementProblem::LayoutAt(const std::vector<double>& u) const {
-  std::vector<sim::BeaconConfig> beacons = start_;
+std::vector<BeaconConfig> PlacementProblem::LayoutAt(const std::vector<double>& u) const {
+  std::vector<BeaconConfig> beacons = start_;
   for (std::size_t i = 0; i < beacons.size() && i < u.size(); ++i) {
     beacons[i].p_W = RegionPoint(u[i], beacons[i].radius_m);
   }
@@ -245,14 +245,14 @@ std::vector<sim::BeaconConfig> PlacementProblem::LayoutAt(const std::vector<doub
 }
 
 std::vector<double> PlacementProblem::ParametersOf(
-    const std::vector<sim::BeaconConfig>& beacons) const {
+    const std::vector<BeaconConfig>& beacons) const {
   std::vector<double> u;
   u.reserve(beacons.size());
-  for (const sim::BeaconConfig& b : beacons) u.push_back(RegionParameter(b.p_W, b.radius_m));
+  for (const BeaconConfig& b : beacons) u.push_back(RegionParameter(b.p_W, b.radius_m));
   return u;
 }
 
-LayoutQuality PlacementProblem::Evaluate(const std::vector<sim::BeaconConfig>& beacons,
+LayoutQuality PlacementProblem::Evaluate(const std::vector<BeaconConfig>& beacons,
                                          bool keep_map, int monte_carlo_trials,
                                          std::uint64_t seed) const {
   LayoutQuality q;
@@ -276,8 +276,8 @@ LayoutQuality PlacementProblem::Evaluate(const std::vector<sim::BeaconConfig>& b
     }
     const Disc disc{beacons[i].p_W, beacons[i].radius_m};
     for (std::size_t k = 0; k < scenario_.arena.obstacles.size(); ++k) {
-      const sim::ObstacleConfig& o = scenario_.arena.obstacles[k];
-      const bool overlaps = o.type == sim::ObstacleConfig::Type::kCylinder
+      const ObstacleConfig& o = scenario_.arena.obstacles[k];
+      const bool overlaps = o.type == ObstacleConfig::Type::kCylinder
                                 ? Overlaps(CylinderFootprint(o), disc)
                                 : Overlaps(BoxFootprint(o), disc);
       if (overlaps) {
@@ -323,7 +323,7 @@ LayoutQuality PlacementProblem::Evaluate(const std::vector<sim::BeaconConfig>& b
   for (std::size_t k = 0; k < points_.size(); ++k) {
     const Eigen::Vector3d p_WS(points_[k].x(), points_[k].y(), sensor_.height_m);
     visible.clear();
-    for (const sim::BeaconConfig& b : beacons) {
+    for (const BeaconConfig& b : beacons) {
       if (PredictPass(*world, sensor_, p_WS, b).loss == PassLoss::kNone) visible.push_back(b.p_W);
     }
     const localization::PointQuality pq =
@@ -389,7 +389,7 @@ struct Search {
     }
     return false;
   }
-  double Evaluate(const std::vector<sim::BeaconConfig>& beacons) {
+  double Evaluate(const std::vector<BeaconConfig>& beacons) {
     const double value = problem.Evaluate(beacons).objective_m;
     ++evaluations;
     double current = best.load();
@@ -559,10 +559,10 @@ PlaceResult OptimizePlacement(const PlacementProblem& problem, const PlaceOption
 }
 
 std::string PlacementYaml(std::string_view scenario_yaml,
-                          const std::vector<sim::BeaconConfig>& beacons) {
+                          const std::vector<BeaconConfig>& beacons) {
   YAML::Node root = YAML::Load(std::string(scenario_yaml));
   YAML::Node list(YAML::NodeType::Sequence);
-  for (const sim::BeaconConfig& b : beacons) {
+  for (const BeaconConfig& b : beacons) {
     YAML::Node item(YAML::NodeType::Map);
     item["id"] = b.id;
     YAML::Node position(YAML::NodeType::Sequence);

@@ -40,7 +40,7 @@
 
 #include "scenarios/scenario.hpp"
 #include "sensor/sensor_params.hpp"
-#include "sim/world_config.hpp"
+#include "core/world_description.hpp"
 
 namespace totalsim::scenarios {
 
@@ -75,7 +75,7 @@ class PlacementProblem {
   /// The workspace grid points (turret axis positions, m, W).
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
   /// The beacons whose positions are optimized (ids, radii, heights; positions of the start).
-  const std::vector<sim::BeaconConfig>& start_beacons() const { return start_; }
+  const std::vector<BeaconConfig>& start_beacons() const { return start_; }
   const sensor::SensorParams& sensor() const { return sensor_; }
   double bearing_noise_std_rad() const { return bearing_noise_std_rad_; }
   const Scenario& scenario() const { return scenario_; }
@@ -84,13 +84,13 @@ class PlacementProblem {
   /// monte_carlo_trials > 0: each covered point's std is the Monte Carlo pos_rms_m of its
   /// chosen triplet instead of the first-order value (localization::MonteCarloPointQuality,
   /// seeded by seed and the point's index).
-  LayoutQuality Evaluate(const std::vector<sim::BeaconConfig>& beacons, bool keep_map = false,
+  LayoutQuality Evaluate(const std::vector<BeaconConfig>& beacons, bool keep_map = false,
                          int monte_carlo_trials = 0, std::uint64_t seed = 1) const;
 
   /// The layout at parameters u (one per beacon, each in [0, 1]).
-  std::vector<sim::BeaconConfig> LayoutAt(const std::vector<double>& u) const;
+  std::vector<BeaconConfig> LayoutAt(const std::vector<double>& u) const;
   /// The parameters of the region point nearest to each beacon.
-  std::vector<double> ParametersOf(const std::vector<sim::BeaconConfig>& beacons) const;
+  std::vector<double> ParametersOf(const std::vector<BeaconConfig>& beacons) const;
 
  private:
   Eigen::Vector2d RegionPoint(double u, double radius_m) const;
@@ -99,7 +99,7 @@ class PlacementProblem {
   Scenario scenario_;
   sensor::SensorParams sensor_;
   double bearing_noise_std_rad_ = 0.0;
-  std::vector<sim::BeaconConfig> start_;
+  std::vector<BeaconConfig> start_;
   std::vector<Eigen::Vector2d> points_;
 };
 
@@ -117,7 +117,7 @@ struct PlaceOptions {
 
 /// The answer of OptimizePlacement.
 struct PlaceResult {
-  std::vector<sim::BeaconConfig> beacons;  ///< the best layout found (the start if never beaten)
+  std::vector<BeaconConfig> beacons;  ///< the best layout found (the start if never beaten)
   LayoutQuality before;                    ///< the scenario's layout (with keep_map)
   LayoutQuality after;                     ///< the best layout (with keep_map)
   std::int64_t evaluations = 0;
@@ -142,6 +142,6 @@ PlaceResult OptimizePlacement(const PlacementProblem& problem, const PlaceOption
 /// radius_m, height_m); every other key kept (comments are not). Throws YAML::Exception on
 /// text that is not YAML.
 std::string PlacementYaml(std::string_view scenario_yaml,
-                          const std::vector<sim::BeaconConfig>& beacons);
+                          const std::vector<BeaconConfig>& beacons);
 
 }  // namespace totalsim::scenarios

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::scenarios {
 

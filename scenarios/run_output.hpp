@@ -20,16 +20,12 @@
 #include <string_view>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/atomic_file.hpp"
+#include "core/geometry.hpp"
+#include "core/hash.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace totalsim::scenarios {
-
-/// A run directory or file could not be created, written or renamed.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// An output directory holds a file that the command would replace but did not write (a file
 /// the previous run's manifest does not list, or the command's own input). what() is one line
@@ -38,42 +34,6 @@ class OutputRefused : public OutputError {
  public:
   using OutputError::OutputError;
 };
-
-/// A file written under a temporary name next to its final path and renamed onto it by
-/// Commit(). Destroying it uncommitted removes the temporary file.
-class AtomicFile {
- public:
-  /// Creates DIR/.NAME.tmp-PID. Throws OutputError naming the final path, the temporary one
-  /// and the reason (strerror) when that fails.
-  explicit AtomicFile(std::filesystem::path final_path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-
-  /// Appends bytes. Throws OutputError naming the final path and the reason on a write error
-  /// (disk full, file size limit, ...); the final path is then left as it was.
-  void Write(std::string_view bytes);
-  /// Flushes, closes and renames onto the final path. Throws OutputError on failure, after
-  /// removing the temporary file; the final path is then left as it was.
-  void Commit();
-
-  const std::filesystem::path& final_path() const { return final_path_; }
-  const std::filesystem::path& temp_path() const { return temp_path_; }
-
- private:
-  std::filesystem::path final_path_;
-  std::filesystem::path temp_path_;
-  std::FILE* file_ = nullptr;
-};
-
-/// The process id in a temporary file name "[.]NAME.tmp-PID", or -1 when name is not one.
-long TemporaryFileOwner(const std::string& name);
-
-/// Deletes the regular files of dir named as temporaries ("[.]NAME.tmp-PID") whose process no
-/// longer exists (kill(PID, 0) fails with ESRCH): leftovers of a killed run. Temporaries of live
-/// processes (another shard writing into the same directory) and of this process are kept.
-/// Returns how many were deleted; a missing or unreadable dir deletes nothing.
-int RemoveStaleTemporaries(const std::filesystem::path& dir);
 
 /// Appends the shortest decimal text that reads back as exactly v (std::to_chars); "nan",
 /// "inf" and "-inf" for non-finite values.
@@ -89,26 +49,6 @@ struct TrajectorySample {
   Pose2 X_WB_odom;
   std::int64_t ticks_left = 0;
   std::int64_t ticks_right = 0;
-};
-
-/// FNV-1a 64 of bytes, as "0x" + 16 hex digits (the fingerprints of summary.json).
-std::string Fnv1a64Hex(std::string_view bytes);
-
-/// FNV-1a 64, incrementally: Add() the bytes of a file in order, then hash().
-class Fnv1a64Hash {
- public:
-  void Add(std::string_view bytes) {
-    for (unsigned char c : bytes) {
-      hash_ ^= c;
-      hash_ *= 0x100000001b3ULL;
-    }
-  }
-  std::uint64_t hash() const { return hash_; }
-  /// "0x" + 16 hex digits.
-  std::string hex() const;
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
 /// The fingerprint of a run's scenario in summary.json ("scenario_fingerprint"): Fnv1a64Hex of

@@ -30,7 +30,8 @@
 #include <utility>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
+#include "core/progress.hpp"
 #include "robot/diff_drive_kinematics.hpp"
 #include "robot/robot.hpp"
 #include "robot/waypoint_follower.hpp"
@@ -135,16 +136,10 @@ class RunObserver {
 };
 
 /// Receives the progress of a run, on the thread that runs it: the CLI draws a bar and prints
-/// an estimate of the duration; the library itself writes nothing to the terminal.
-class RunProgress {
- public:
-  virtual ~RunProgress() = default;
-  /// After the first physics step, then every 256 steps: the simulated time reached and the
-  /// run's duration (s), and the wall time of the stepping loop so far (s).
-  virtual void OnProgress(double t_s, double duration_s, double wall_s) = 0;
-  /// Once, after the last step (completed) or when the run stops early (stop request).
-  virtual void OnEnd(double t_s, double duration_s, double wall_s, bool completed) = 0;
-};
+/// an estimate of the duration; the library itself writes nothing to the terminal. Units: done
+/// and total are the simulated time reached and the run's duration (s); OnProgress after the
+/// first physics step, then every 256 steps; OnEnd once, after the last step or a stop request.
+using RunProgress = ProgressSink;
 
 /// How to run.
 struct RunOptions {

@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "scenarios/feasibility.hpp"
 
 namespace totalsim::scenarios {
@@ -39,7 +39,7 @@ std::string Point(const Eigen::Vector2d& p) {
 
 /// Throws unless p lies inside the inner rectangle of the arena (walls excluded).
 void RequireInsideArena(const std::string& field, const Eigen::Vector2d& p,
-                        const sim::ArenaConfig& arena) {
+                        const ArenaConfig& arena) {
   RequireFinite(field + ".x", p.x());
   RequireFinite(field + ".y", p.y());
   const Eigen::Vector2d half = 0.5 * arena.size_m;
@@ -445,7 +445,7 @@ std::string ScenarioFingerprint(const Scenario& s) {
   w.Add("arena.wall_height_m", s.arena.wall_height_m);
   w.Add("arena.wall_thickness_m", s.arena.wall_thickness_m);
   w.Add("arena.obstacles", static_cast<long long>(s.arena.obstacles.size()));
-  for (const sim::ObstacleConfig& o : s.arena.obstacles) {
+  for (const ObstacleConfig& o : s.arena.obstacles) {
     w.Enum("type", o.type);
     w.Add("p_W", o.p_W);
     w.Add("radius_m", o.radius_m);
@@ -454,7 +454,7 @@ std::string ScenarioFingerprint(const Scenario& s) {
     w.Add("yaw_rad", o.yaw_rad);
   }
   w.Add("beacons", static_cast<long long>(s.beacons.size()));
-  for (const sim::BeaconConfig& b : s.beacons) {
+  for (const BeaconConfig& b : s.beacons) {
     w.Add("id", static_cast<long long>(b.id));
     w.Add("p_W", b.p_W);
     w.Add("radius_m", b.radius_m);

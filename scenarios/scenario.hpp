@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "localization/beacon_localizer.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "robot/robot_params.hpp"
 #include "scenarios/render_config.hpp"
 #include "sensor/sensor_params.hpp"
@@ -121,9 +121,9 @@ struct Scenario {
   /// step.
   double duration_s = 60.0;
   sim::PhysicsParams physics;
-  sim::ArenaConfig arena;
+  ArenaConfig arena;
   /// Three to kMaxBeacons, unique ids, x and y within kMaxCoordinate.
-  std::vector<sim::BeaconConfig> beacons;
+  std::vector<BeaconConfig> beacons;
   robot::RobotParams robot;
   Pose2 start_W;            ///< initial pose of the robot base in W; heading in [-360, 360] deg
   robot::ControllerParams controller;

@@ -17,7 +17,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -410,13 +410,13 @@ void LoadPhysics(const Context& ctx, const YAML::Node& node, const std::string& 
   in.Integer("solver_iterations", s.physics.solver_iterations);
 }
 
-sim::ObstacleConfig LoadObstacle(const Context& ctx, const YAML::Node& node,
+ObstacleConfig LoadObstacle(const Context& ctx, const YAML::Node& node,
                                  const std::string& path) {
-  using Type = sim::ObstacleConfig::Type;
+  using Type = ObstacleConfig::Type;
   if (!node.IsMap()) ctx.Fail(path, "expected a map of keys, got " + Describe(node));
   if (!node["type"].IsDefined())
     ctx.Fail(Join(path, "type"), "required key is missing (cylinder or box)");
-  sim::ObstacleConfig o;
+  ObstacleConfig o;
   o.type = ReadEnum<Type>(ctx, node["type"], Join(path, "type"),
                           {{"cylinder", Type::kCylinder}, {"box", Type::kBox}});
   // Each type takes only the keys that mean something for it.
@@ -454,7 +454,7 @@ void LoadBeacons(const Context& ctx, const YAML::Node& node, const std::string& 
   RequireList(ctx, node, path);
   for (std::size_t i = 0; i < node.size(); ++i) {
     const MapIn in(ctx, node[i], Indexed(path, i), {"id", "position", "radius_m", "height_m"});
-    sim::BeaconConfig b;
+    BeaconConfig b;
     b.id = ReadInt(ctx, in.Require("id"), in.PathOf("id"));
     b.p_W = ReadVector<2>(ctx, in.Require("position"), in.PathOf("position"));
     in.Number("radius_m", b.radius_m);
@@ -548,9 +548,9 @@ void LoadSensor(const Context& ctx, const YAML::Node& node, const std::string& p
   sensor::SensorParams p;
   in.Number("rotation_hz", p.rotation_hz);
   if (auto d = in.Get("direction")) {
-    p.direction = ReadEnum<sensor::TurretDirection>(
+    p.direction = ReadEnum<RotationDirection>(
         ctx, *d, in.PathOf("direction"),
-        {{"ccw", sensor::TurretDirection::kCcw}, {"cw", sensor::TurretDirection::kCw}});
+        {{"ccw", RotationDirection::kCounterClockwise}, {"cw", RotationDirection::kClockwise}});
   }
   in.Integer("rays_per_rev", p.rays_per_rev);
   in.Integer("encoder_ticks_per_rev", p.encoder_ticks_per_rev);

@@ -19,7 +19,7 @@
 #include <thread>
 #include <utility>
 
-#include "scenarios/executables.hpp"
+#include "core/process.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/runner.hpp"
 

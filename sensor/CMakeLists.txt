@@ -3,4 +3,4 @@
 # localization::BeaconDetection; no Bullet type reaches this folder.
 totalsim_component(totalsim_sensor
   SOURCES sensor_params.cpp beacon_sensor.cpp
-  DEPS totalsim_sim totalsim_localization Eigen3::Eigen)
+  DEPS totalsim_sim totalsim_core Eigen3::Eigen)

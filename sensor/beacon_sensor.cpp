@@ -39,7 +39,7 @@ bool IsFinite(const Pose2& X) {
 
 BeaconSensor::BeaconSensor(const SensorParams& params, std::uint64_t seed)
     : params_(Validated(params)),
-      sign_(params.direction == TurretDirection::kCw ? -1.0 : 1.0),
+      sign_(params.direction == RotationDirection::kClockwise ? -1.0 : 1.0),
       ray_step_rad_(kTwoPi / params.rays_per_rev),
       rays_per_s_(static_cast<double>(params.rays_per_rev) * params.rotation_hz),
       r0_(sign_ * DegToRad(params.initial_angle_deg) / ray_step_rad_),
@@ -49,7 +49,7 @@ BeaconSensor::BeaconSensor(const SensorParams& params, std::uint64_t seed)
   missed_ids_.reserve(16);
 }
 
-std::span<const localization::BeaconDetection> BeaconSensor::Update(const sim::World& world,
+std::span<const BeaconDetection> BeaconSensor::Update(const sim::World& world,
                                                                     double t_s,
                                                                     const Pose2& X_WB_true) {
   if (!std::isfinite(t_s) || !IsFinite(X_WB_true)) {
@@ -155,7 +155,7 @@ void BeaconSensor::EndPass() {
   const std::int64_t sum_ticks = FloorMod(latch(rise2) + latch(fall2), 2 * ticks);
   const double bearing = static_cast<double>(sum_ticks) * (kPi / static_cast<double>(ticks));
 
-  localization::BeaconDetection detection;
+  BeaconDetection detection;
   detection.beacon_id = pass_beacon_id_;
   detection.t_s = RayTime(0.5 * static_cast<double>(pass_first_ray_ + pass_last_ray_));
   detection.phi_rad = WrapToTwoPi(bearing + DegToRad(params_.angle_noise_std_deg) * z);

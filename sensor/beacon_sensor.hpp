@@ -46,8 +46,8 @@
 #include <span>
 #include <vector>
 
-#include "localization/beacon_localizer.hpp"
-#include "localization/geometry.hpp"
+#include "core/measurements.hpp"
+#include "core/geometry.hpp"
 #include "sensor/sensor_params.hpp"
 #include "sim/world.hpp"
 
@@ -65,7 +65,7 @@ class BeaconSensor {
   /// ValidationError on "height_m"). Returns the detections completed in this step, in time
   /// order; the span is valid until the next call. Throws std::invalid_argument when t_s or the
   /// pose is not finite or t_s is earlier than the previous call's.
-  std::span<const localization::BeaconDetection> Update(const sim::World& world, double t_s,
+  std::span<const BeaconDetection> Update(const sim::World& world, double t_s,
                                                         const Pose2& X_WB_true);
 
   /// Forgets the previous pose and any pass under way (e.g. after a teleport): the next Update()
@@ -134,7 +134,7 @@ class BeaconSensor {
   std::array<Eigen::Vector3d, kChunk> from_W_;
   std::array<Eigen::Vector3d, kChunk> to_W_;
   std::array<sim::RayHit, kChunk> hits_;
-  std::vector<localization::BeaconDetection> detections_;
+  std::vector<BeaconDetection> detections_;
   std::vector<int> missed_ids_;
 };
 

@@ -2,23 +2,13 @@
 
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::sensor {
 
-std::string_view ToString(TurretDirection direction) {
-  return direction == TurretDirection::kCw ? "cw" : "ccw";
-}
-
-std::optional<TurretDirection> ParseTurretDirection(std::string_view text) {
-  if (text == "ccw") return TurretDirection::kCcw;
-  if (text == "cw") return TurretDirection::kCw;
-  return std::nullopt;
-}
-
 void SensorParams::Validate() const {
   RequireInRange("rotation_hz", rotation_hz, 0.0, 1000.0, /*lo_open=*/true);
-  if (direction != TurretDirection::kCcw && direction != TurretDirection::kCw) {
+  if (direction != RotationDirection::kCounterClockwise && direction != RotationDirection::kClockwise) {
     throw ValidationError("direction", "direction: " + std::to_string(static_cast<int>(direction)) +
                                            " is not ccw or cw");
   }
@@ -35,8 +25,8 @@ void SensorParams::Validate() const {
   RequireInRange("initial_angle_deg", initial_angle_deg, -360.0, 360.0);
 }
 
-void SensorParams::ValidateAgainst(const std::vector<sim::BeaconConfig>& beacons) const {
-  for (const sim::BeaconConfig& beacon : beacons) {
+void SensorParams::ValidateAgainst(const std::vector<BeaconConfig>& beacons) const {
+  for (const BeaconConfig& beacon : beacons) {
     if (height_m >= beacon.height_m) {
       throw ValidationError("height_m", "height_m: " + detail::FormatValue(height_m) +
                                             " is not below the top of beacon " +

@@ -9,27 +9,16 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/world_config.hpp"
+#include "core/measurements.hpp"
+#include "core/world_description.hpp"
 
 namespace totalsim::sensor {
-
-/// Physical spinning direction of the turret, seen from above. Whatever it is, the sensor
-/// reports bearings counter-clockwise from the robot heading (the paper's convention).
-enum class TurretDirection : std::uint8_t {
-  kCcw,  ///< counter-clockwise
-  kCw,   ///< clockwise
-};
-
-/// "ccw" or "cw" (the YAML spelling).
-std::string_view ToString(TurretDirection direction);
-/// Inverse of ToString(TurretDirection); nullopt for any other spelling.
-std::optional<TurretDirection> ParseTurretDirection(std::string_view text);
 
 struct SensorParams {
   /// Turret rotation rate (revolutions per second); (0, 1000].
   double rotation_hz = 10.0;
   /// Physical spinning direction of the turret.
-  TurretDirection direction = TurretDirection::kCcw;
+  RotationDirection direction = RotationDirection::kCounterClockwise;
   /// Angular resolution of the simulated beam: rays are cast at the turret angles
   /// k * 2 pi / rays_per_rev relative to the chassis; [8, 1e6].
   int rays_per_rev = 3600;
@@ -57,7 +46,7 @@ struct SensorParams {
   void Validate() const;
   /// Checks the mount against the scene: throws ValidationError on "height_m" when the beam
   /// passes at or above the top of one of the beacons (it could never see that beacon).
-  void ValidateAgainst(const std::vector<sim::BeaconConfig>& beacons) const;
+  void ValidateAgainst(const std::vector<BeaconConfig>& beacons) const;
 };
 
 }  // namespace totalsim::sensor

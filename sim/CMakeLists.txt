@@ -2,5 +2,5 @@
 # headers speak Eigen, so nothing above sim/ sees a Bullet type or include path.
 totalsim_component(totalsim_sim
   SOURCES world_config.cpp world.cpp diff_drive_body.cpp static_scene.cpp
-  DEPS Eigen3::Eigen
+  DEPS totalsim_core Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)

@@ -14,7 +14,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::sim {
 

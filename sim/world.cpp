@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "sim/detail/bullet_internal.hpp"
 #include "sim/detail/static_scene.hpp"
 

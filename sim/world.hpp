@@ -19,7 +19,7 @@
 #include <span>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "sim/diff_drive_body.hpp"
 #include "sim/world_config.hpp"
 

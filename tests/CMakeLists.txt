@@ -31,12 +31,12 @@ function(totalsim_tests_in_directory)
 endfunction()
 
 add_library(totalsim_test_support INTERFACE)
-target_include_directories(totalsim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(totalsim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_compile_definitions(totalsim_test_support INTERFACE
   TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TOTALSIM_CLI_PATH="$<TARGET_FILE:totalsim>")
 
-foreach(component localization sim robot sensor scenarios render apps)
+foreach(component core localization sim robot sensor scenarios render apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -25,14 +25,14 @@
 #include <thread>
 #include <vector>
 
-#include "scenarios/executables.hpp"
+#include "core/process.hpp"
 #include "apps/totalsim/command.hpp"
 #include "apps/totalsim/progress.hpp"
 #include "scenarios/run_output.hpp"
 #include "localization/error_map.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 extern char** environ;
 
@@ -517,7 +517,7 @@ fs::path WriteFig5Script(const fs::path& dir, const std::vector<CaseResult>& res
 }
 
 /// The gnuplot executable on PATH, if any.
-std::optional<std::string> FindGnuplot() { return scenarios::FindOnPath("gnuplot"); }
+std::optional<std::string> FindGnuplot() { return FindOnPath("gnuplot"); }
 
 /// Runs gnuplot on every script, `parallel` at a time, stderr to <script>.log. Renames the
 /// .tmp PNGs of the scripts that succeeded; returns the scripts that failed.
@@ -693,7 +693,7 @@ int Run(const Args& args) {
     }
     scenarios::RefuseForeignFiles(dir, files, owned.value_or(std::set<std::string>{}),
                                   "report.json", "totalsim errormap");
-  } catch (const scenarios::OutputError& e) {
+  } catch (const OutputError& e) {
     std::cerr << kPrefix << ": " << e.what() << "\n";
     return kExitUsage;
   }

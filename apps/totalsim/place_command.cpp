@@ -23,10 +23,10 @@
 #include <thread>
 #include <vector>
 
-#include "scenarios/executables.hpp"
+#include "core/process.hpp"
 #include "apps/totalsim/command.hpp"
 #include "localization/error_map.hpp"
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "scenarios/feasibility.hpp"
 #include "scenarios/placement.hpp"
 #include "scenarios/runner.hpp"
@@ -179,9 +179,9 @@ nlohmann::json QualityJson(const LayoutQuality& q) {
           {"coverage", 1.0 - q.uncovered_fraction}};
 }
 
-nlohmann::json BeaconsJson(const std::vector<sim::BeaconConfig>& beacons) {
+nlohmann::json BeaconsJson(const std::vector<BeaconConfig>& beacons) {
   nlohmann::json list = nlohmann::json::array();
-  for (const sim::BeaconConfig& b : beacons) {
+  for (const BeaconConfig& b : beacons) {
     list.push_back({{"id", b.id},
                     {"position", {b.p_W.x(), b.p_W.y()}},
                     {"radius_m", b.radius_m},
@@ -245,7 +245,7 @@ std::string Quote(const std::string& text) {
   return out + "\"";
 }
 
-std::optional<std::string> FindGnuplot() { return scenarios::FindOnPath("gnuplot"); }
+std::optional<std::string> FindGnuplot() { return FindOnPath("gnuplot"); }
 
 /// Runs gnuplot on script, its output to the log; true when it exited 0.
 bool RunGnuplot(const std::string& gnuplot, const fs::path& script, const fs::path& log) {
@@ -274,8 +274,8 @@ std::string SceneObjects(const Scenario& s) {
   g << "set object 1 rectangle from " << -h.x() - t << "," << -h.y() - t << " to " << h.x() + t
     << "," << h.y() + t << " fs empty border lc rgb 'black' lw 2 front\n";
   int id = 2;
-  for (const sim::ObstacleConfig& o : s.arena.obstacles) {
-    if (o.type == sim::ObstacleConfig::Type::kCylinder) {
+  for (const ObstacleConfig& o : s.arena.obstacles) {
+    if (o.type == ObstacleConfig::Type::kCylinder) {
       g << "set object " << id++ << " circle at " << o.p_W.x() << "," << o.p_W.y() << " size "
         << o.radius_m << " fc rgb '#606060' fs solid 1.0 front\n";
     } else {

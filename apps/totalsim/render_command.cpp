@@ -108,7 +108,7 @@ Trajectory ReadTrajectory(const fs::path& path) {
   const std::string text = whole.str();
   Trajectory out;
   out.bytes = static_cast<std::int64_t>(text.size());
-  out.fnv1a64 = scenarios::Fnv1a64Hex(text);
+  out.fnv1a64 = Fnv1a64Hex(text);
   if (text.empty()) throw BadInput(path.string() + ": empty or unreadable");
   const auto next_line = [&text](std::size_t& at, std::string_view& line) {
     if (at >= text.size()) return false;
@@ -364,7 +364,7 @@ int Render(const RenderArgs& args) {
       if (name.ends_with(".png")) pictures.insert(name);
     scenarios::RefuseForeignFiles(plan.out_dir, pictures, owned, manifest.filename().string(),
                                   "totalsim");
-  } catch (const scenarios::OutputError& e) {
+  } catch (const OutputError& e) {
     std::cerr << "totalsim render: error: " << e.what() << "\n";
     return kExitUsage;
   }
@@ -409,7 +409,7 @@ int Render(const RenderArgs& args) {
     written.push_back(path.lexically_relative(plan.out_dir).generic_string());
   try {
     scenarios::AddToManifest(manifest, written);
-  } catch (const scenarios::OutputError& e) {
+  } catch (const OutputError& e) {
     std::cerr << "totalsim render: error: " << e.what() << "\n";
     return kExitUsage;
   }

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "render/scene_from_scenario.hpp"
-#include "scenarios/executables.hpp"
+#include "apps/totalsim/scene_from_scenario.hpp"
+#include "core/process.hpp"
 
 namespace totalsim::app {
 namespace {
@@ -228,7 +228,7 @@ std::optional<scenarios::RenderBackend> ParseRenderBackend(const std::string& na
   return std::nullopt;
 }
 
-bool FfmpegOnPath() { return scenarios::FindOnPath("ffmpeg").has_value(); }
+bool FfmpegOnPath() { return FindOnPath("ffmpeg").has_value(); }
 
 void AssembleVideo(const fs::path& frames_dir, double fps, const fs::path& video_path) {
   char rate[32];

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "render/renderer.hpp"
 #include "scenarios/render_config.hpp"
 #include "scenarios/runner.hpp"

@@ -7,7 +7,7 @@
 #include <limits>
 #include <system_error>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::app {
 namespace {
@@ -137,7 +137,7 @@ std::string WhyBeaconsInvalid(const BeaconTriplet& p_WBi) {
 }
 
 RowTriangulator::RowTriangulator(const RowSettings& settings) : settings_(settings) {
-  if (settings_.clockwise) options_.rotation = localization::SensorRotation::kClockwise;
+  if (settings_.clockwise) options_.rotation = RotationDirection::kClockwise;
   if (settings_.beacons) {
     shared_solver_ = std::make_shared<const localization::TotalSolver>(
         BeaconsFrom(std::span<const double, 6>(*settings_.beacons)), options_);

@@ -115,12 +115,12 @@ BENCHMARK(BM_TotalBatch)
 
 /// One baseline method over every precomputed pose.
 template <TriangulationResult (*kMethod)(const BeaconTriplet&, const BearingTriplet&,
-                                         SensorRotation)>
+                                         RotationDirection)>
 void BenchBaseline(benchmark::State& state) {
   const PoseSet& set = Poses();
   for (auto _ : state) {
     for (const BearingTriplet& phi : set.triplets) {
-      TriangulationResult r = kMethod(kConfig1, phi, SensorRotation::kCounterClockwise);
+      TriangulationResult r = kMethod(kConfig1, phi, RotationDirection::kCounterClockwise);
       benchmark::DoNotOptimize(r);
     }
   }

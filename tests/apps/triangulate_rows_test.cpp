@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
 #include "test_tolerances.hpp"
 

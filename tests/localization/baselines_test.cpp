@@ -13,7 +13,7 @@
 #include <random>
 #include <string>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
 #include "test_tolerances.hpp"
 
@@ -30,7 +30,7 @@ constexpr double kCriticCircleMargin = 0.05;
 // ... and this far (m) from any beacon, where a bearing is undefined.
 constexpr double kBeaconMarginM = 0.1;
 
-using Method = TriangulationResult (*)(const BeaconTriplet&, const BearingTriplet&, SensorRotation);
+using Method = TriangulationResult (*)(const BeaconTriplet&, const BearingTriplet&, RotationDirection);
 
 struct NamedMethod {
   std::string name;
@@ -39,12 +39,12 @@ struct NamedMethod {
 
 /// Bearings of the beacons from pose (p, theta), computed independently of the library.
 BearingTriplet TrueBearings(const BeaconTriplet& beacons, const Eigen::Vector2d& p, double theta,
-                            SensorRotation rotation = SensorRotation::kCounterClockwise) {
+                            RotationDirection rotation = RotationDirection::kCounterClockwise) {
   BearingTriplet phi{};
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector2d d = beacons[i] - p;
     phi[i] = std::atan2(d.y(), d.x()) - theta;
-    if (rotation == SensorRotation::kClockwise) phi[i] = -phi[i];
+    if (rotation == RotationDirection::kClockwise) phi[i] = -phi[i];
   }
   return phi;
 }
@@ -160,7 +160,7 @@ TEST_P(BaselinesTest, ExactBearingsGiveBackThePoseInsideTheTriangle) {
   for (int n = 0; n < 2000; ++n) {
     const Scene s = gen.Next(/*inside=*/1);
     ExpectPose(GetParam().solve(s.beacons, TrueBearings(s.beacons, s.p, s.theta),
-                                SensorRotation::kCounterClockwise),
+                                RotationDirection::kCounterClockwise),
                s.beacons, s.p, s.theta, "case " + std::to_string(n));
   }
 }
@@ -170,7 +170,7 @@ TEST_P(BaselinesTest, ExactBearingsGiveBackThePoseOutsideTheTriangle) {
   for (int n = 0; n < 5000; ++n) {
     const Scene s = gen.Next(/*inside=*/0);
     ExpectPose(GetParam().solve(s.beacons, TrueBearings(s.beacons, s.p, s.theta),
-                                SensorRotation::kCounterClockwise),
+                                RotationDirection::kCounterClockwise),
                s.beacons, s.p, s.theta, "case " + std::to_string(n));
   }
 }
@@ -179,8 +179,8 @@ TEST_P(BaselinesTest, ClockwiseSensorGivesTheSamePose) {
   SceneGenerator gen(303);
   for (int n = 0; n < 1000; ++n) {
     const Scene s = gen.Next();
-    const BearingTriplet phi_cw = TrueBearings(s.beacons, s.p, s.theta, SensorRotation::kClockwise);
-    ExpectPose(GetParam().solve(s.beacons, phi_cw, SensorRotation::kClockwise), s.beacons, s.p,
+    const BearingTriplet phi_cw = TrueBearings(s.beacons, s.p, s.theta, RotationDirection::kClockwise);
+    ExpectPose(GetParam().solve(s.beacons, phi_cw, RotationDirection::kClockwise), s.beacons, s.p,
                s.theta, "case " + std::to_string(n));
   }
 }
@@ -196,7 +196,7 @@ TEST_P(BaselinesTest, AllSixBeaconOrderingsAndAddedTurnsGiveTheSamePose) {
       for (int i = 0; i < 3; ++i) b[i] = s.beacons[order[i]];
       BearingTriplet phi = TrueBearings(b, s.p, s.theta);
       for (double& angle : phi) angle += kTwoPi * turns(gen.rng());
-      ExpectPose(GetParam().solve(b, phi, SensorRotation::kCounterClockwise), b, s.p, s.theta,
+      ExpectPose(GetParam().solve(b, phi, RotationDirection::kCounterClockwise), b, s.p, s.theta,
                  "case " + std::to_string(n) + " order " + std::to_string(order[0]) +
                      std::to_string(order[1]) + std::to_string(order[2]));
     } while (std::next_permutation(order.begin(), order.end()));
@@ -213,7 +213,7 @@ TEST_P(BaselinesTest, MovingTheSceneMovesTheAnswerWithNoisyBearings) {
     BearingTriplet phi = TrueBearings(s.beacons, s.p, s.theta);
     for (double& angle : phi) angle += noise(gen.rng());
     const TriangulationResult here =
-        GetParam().solve(s.beacons, phi, SensorRotation::kCounterClockwise);
+        GetParam().solve(s.beacons, phi, RotationDirection::kCounterClockwise);
     ASSERT_TRUE(here.ok()) << n;
 
     // X_W'W: rotate by psi, then translate by t. Bearings are relative: they do not change.
@@ -223,7 +223,7 @@ TEST_P(BaselinesTest, MovingTheSceneMovesTheAnswerWithNoisyBearings) {
     BeaconTriplet moved;
     for (int i = 0; i < 3; ++i) moved[i] = rotation * s.beacons[i] + t;
     const TriangulationResult there =
-        GetParam().solve(moved, phi, SensorRotation::kCounterClockwise);
+        GetParam().solve(moved, phi, RotationDirection::kCounterClockwise);
     ExpectPose(there, moved, rotation * here.p_WB + t, here.theta_WB + psi,
                "case " + std::to_string(n));
   }
@@ -237,7 +237,7 @@ TEST_P(BaselinesTest, RobotOnTheLineThroughTwoBeacons) {
                                    Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(-2.5, 0.0)}) {
     for (const double theta : {0.0, 0.7, -2.0}) {
       const BearingTriplet phi = TrueBearings(b, p, theta);
-      ExpectPose(GetParam().solve(b, phi, SensorRotation::kCounterClockwise), b, p, theta,
+      ExpectPose(GetParam().solve(b, phi, RotationDirection::kCounterClockwise), b, p, theta,
                  "p = (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ")");
     }
   }
@@ -249,7 +249,7 @@ TEST_P(BaselinesTest, RobotOnTheLineThroughTwoBeaconsPerturbed) {
                         Eigen::Vector2d(0.3, 2.0)};
   for (const double dy : {1e-8, -1e-8, 1e-12}) {
     const Eigen::Vector2d p(0.2, dy);
-    ExpectPose(GetParam().solve(b, TrueBearings(b, p, 0.5), SensorRotation::kCounterClockwise), b,
+    ExpectPose(GetParam().solve(b, TrueBearings(b, p, 0.5), RotationDirection::kCounterClockwise), b,
                p, 0.5, "dy = " + std::to_string(dy));
   }
 }
@@ -258,7 +258,7 @@ TEST_P(BaselinesTest, RobotAndBeaconsAllOnOneLineIsDegenerate) {
   const BeaconTriplet b{Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0),
                         Eigen::Vector2d(2.0, 0.0)};
   const TriangulationResult result = GetParam().solve(
-      b, TrueBearings(b, Eigen::Vector2d(5.0, 0.0), 0.3), SensorRotation::kCounterClockwise);
+      b, TrueBearings(b, Eigen::Vector2d(5.0, 0.0), 0.3), RotationDirection::kCounterClockwise);
   EXPECT_EQ(result.status, TriangulationStatus::kDegenerate);
   EXPECT_TRUE(std::isnan(result.p_WB.x()) && std::isnan(result.p_WB.y()));
   EXPECT_TRUE(std::isnan(result.theta_WB));
@@ -277,7 +277,7 @@ TEST_P(BaselinesTest, NearTheCriticCircleOkMeansFinite) {
       const double a = DegToRad(k + 0.5);
       const Eigen::Vector2d p = centre + (radius + dr) * Eigen::Vector2d(std::cos(a), std::sin(a));
       const TriangulationResult result =
-          GetParam().solve(b, TrueBearings(b, p, 0.1), SensorRotation::kCounterClockwise);
+          GetParam().solve(b, TrueBearings(b, p, 0.1), RotationDirection::kCounterClockwise);
       EXPECT_NE(result.status, TriangulationStatus::kInvalidInput);
       if (result.ok()) {
         EXPECT_TRUE(result.p_WB.allFinite() && std::isfinite(result.theta_WB)) << k;
@@ -311,7 +311,7 @@ TEST_P(BaselinesTest, InvalidInput) {
   cases.push_back({bad, phi});
   for (std::size_t n = 0; n < cases.size(); ++n) {
     const TriangulationResult result =
-        GetParam().solve(cases[n].first, cases[n].second, SensorRotation::kCounterClockwise);
+        GetParam().solve(cases[n].first, cases[n].second, RotationDirection::kCounterClockwise);
     EXPECT_EQ(result.status, TriangulationStatus::kInvalidInput) << "case " << n;
     EXPECT_TRUE(std::isnan(result.p_WB.x()) && std::isnan(result.theta_WB)) << "case " << n;
     EXPECT_TRUE(std::isnan(result.inv_abs_d)) << "case " << n;
@@ -373,7 +373,7 @@ TEST(BaselinesCrossCheckTest, AgreeWithTotalOnExactAndNoisyBearings) {
     ASSERT_TRUE(total.ok()) << n;
     for (const Method method : {&TriangulateCircleIntersection, &TriangulateTienstra}) {
       const TriangulationResult baseline =
-          method(s.beacons, phi, SensorRotation::kCounterClockwise);
+          method(s.beacons, phi, RotationDirection::kCounterClockwise);
       ASSERT_TRUE(baseline.ok()) << n;
       EXPECT_LT((baseline.p_WB - total.p_WB).norm(), test::kPositionTolRel * Spread(s.beacons))
           << n;
@@ -387,15 +387,15 @@ TEST(BaselinesCrossCheckTest, AgreeWithTotalOnExactAndNoisyBearings) {
 TEST(BaselinesCrossCheckTest, AgreeWithTotalWithAClockwiseSensor) {
   SceneGenerator gen(808);
   TotalOptions options;
-  options.rotation = SensorRotation::kClockwise;
+  options.rotation = RotationDirection::kClockwise;
   options.heading = HeadingEstimator::kFirstBeacon;
   for (int n = 0; n < 1000; ++n) {
     const Scene s = gen.Next();
-    const BearingTriplet phi = TrueBearings(s.beacons, s.p, s.theta, SensorRotation::kClockwise);
+    const BearingTriplet phi = TrueBearings(s.beacons, s.p, s.theta, RotationDirection::kClockwise);
     const TriangulationResult total = Triangulate(s.beacons, phi, options);
     ASSERT_TRUE(total.ok()) << n;
     for (const Method method : {&TriangulateCircleIntersection, &TriangulateTienstra}) {
-      const TriangulationResult baseline = method(s.beacons, phi, SensorRotation::kClockwise);
+      const TriangulationResult baseline = method(s.beacons, phi, RotationDirection::kClockwise);
       ASSERT_TRUE(baseline.ok()) << n;
       EXPECT_LT((baseline.p_WB - total.p_WB).norm(), test::kPositionTolRel * Spread(s.beacons))
           << n;

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::localization {
 namespace {
@@ -617,7 +617,7 @@ TEST(BeaconLocalizerTest, ClockwiseSensorGivesTheSameFix) {
   LocalizerParams ccw_params;
   ccw_params.fusion = FusionMode::kTotalOnly;
   LocalizerParams cw_params = ccw_params;
-  cw_params.rotation = SensorRotation::kClockwise;
+  cw_params.rotation = RotationDirection::kClockwise;
   BeaconLocalizer ccw(beacons, ccw_params);
   BeaconLocalizer cw(beacons, cw_params);
   std::optional<FixRecord> a;

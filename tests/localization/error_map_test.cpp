@@ -12,9 +12,9 @@
 #include <random>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::localization {
 namespace {

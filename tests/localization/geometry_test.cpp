@@ -1,4 +1,4 @@
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
 #include "localization/triangulation_fixtures.hpp"
 #include "test_tolerances.hpp"
@@ -187,14 +187,14 @@ TEST_F(TotalSolverBatchTest, AgreesWithSolveOnMixedBatches) {
            {SingularityStrategy::kExactLimit, SingularityStrategy::kCotClamp}) {
         for (HeadingEstimator h : {HeadingEstimator::kFirstBeacon, HeadingEstimator::kCircularMean,
                                    HeadingEstimator::kDistanceWeightedMean}) {
-          for (SensorRotation rot :
-               {SensorRotation::kCounterClockwise, SensorRotation::kClockwise}) {
+          for (RotationDirection rot :
+               {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
             TotalOptions o;
             o.singularity = s;
             o.heading = h;
             o.rotation = rot;
             const TotalSolver solver(b, o);
-            const std::vector<BearingTriplet>& phi = rot == SensorRotation::kClockwise ? cw : ccw;
+            const std::vector<BearingTriplet>& phi = rot == RotationDirection::kClockwise ? cw : ccw;
             const BatchOutput out = RunBatch(solver, phi);
             for (std::size_t k = 0; k < n; ++k) {
               const TriangulationResult r = solver.Solve(phi[k]);

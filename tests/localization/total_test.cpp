@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "localization/detail/total_kernel.hpp"
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/triangulation_fixtures.hpp"
 #include "test_tolerances.hpp"
 
@@ -137,7 +137,7 @@ std::pair<Eigen::Vector2d, double> CriticCircle(const BeaconTriplet& b) {
 }
 
 TotalOptions Options(SingularityStrategy s, HeadingEstimator h = HeadingEstimator::kCircularMean,
-                     SensorRotation rot = SensorRotation::kCounterClockwise) {
+                     RotationDirection rot = RotationDirection::kCounterClockwise) {
   TotalOptions o;
   o.singularity = s;
   o.heading = h;
@@ -558,14 +558,14 @@ TEST_F(TotalSolverTest, ClockwiseSensorMeasuresNegatedBearings) {
     const BearingTriplet cw = {-phi[0], -phi[1], -phi[2]};
     for (SingularityStrategy s : kStrategies) {
       const TriangulationResult r =
-          TotalSolver(b, Options(s, HeadingEstimator::kCircularMean, SensorRotation::kClockwise))
+          TotalSolver(b, Options(s, HeadingEstimator::kCircularMean, RotationDirection::kClockwise))
               .Solve(cw);
       ASSERT_TRUE(PoseNear(r, p, theta, Spread(b), test::kPositionTolRel, test::kHeadingTolRad))
           << "trial " << trial;
       // The simulated clockwise sensor and the clockwise solver agree.
       const TriangulationResult r_sim =
-          TotalSolver(b, Options(s, HeadingEstimator::kCircularMean, SensorRotation::kClockwise))
-              .Solve(ExactBearings(b, {p, theta}, SensorRotation::kClockwise));
+          TotalSolver(b, Options(s, HeadingEstimator::kCircularMean, RotationDirection::kClockwise))
+              .Solve(ExactBearings(b, {p, theta}, RotationDirection::kClockwise));
       ASSERT_TRUE(
           PoseNear(r_sim, p, theta, Spread(b), test::kPositionTolRel, test::kHeadingTolRad));
     }
@@ -576,7 +576,7 @@ TEST_F(TotalSolverTest, NonFiniteBearingsAreInvalidInput) {
   const BeaconTriplet b = IntegerLayouts()[1];
   const BearingTriplet good = TrueBearings(b, {3.0, -1.0}, 0.5);
   for (SingularityStrategy s : kStrategies) {
-    for (SensorRotation rot : {SensorRotation::kCounterClockwise, SensorRotation::kClockwise}) {
+    for (RotationDirection rot : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
       const TotalSolver solver(b, Options(s, HeadingEstimator::kCircularMean, rot));
       for (std::size_t i = 0; i < 3; ++i) {
         for (const double bad : {kNaN, kInf, -kInf}) {
@@ -683,7 +683,7 @@ TEST_F(TotalSolverTest, OkNeverCarriesNonFiniteFieldsUnderFuzzing) {
     o.singularity =
         kind(rng_) < 5 ? SingularityStrategy::kExactLimit : SingularityStrategy::kCotClamp;
     o.heading = static_cast<HeadingEstimator>(kind(rng_) % 3);
-    o.rotation = kind(rng_) < 5 ? SensorRotation::kCounterClockwise : SensorRotation::kClockwise;
+    o.rotation = kind(rng_) < 5 ? RotationDirection::kCounterClockwise : RotationDirection::kClockwise;
     const TriangulationResult r = TotalSolver(b, o).Solve(phi);
     ok += r.ok();
     ASSERT_TRUE(WellFormed(r)) << "input " << n;
@@ -850,7 +850,7 @@ TEST(TotalOptionsTest, ValidateThrowsNamingTheField) {
   o.heading = static_cast<HeadingEstimator>(9);
   ExpectInvalid(o, "heading");
   o = {};
-  o.rotation = static_cast<SensorRotation>(2);
+  o.rotation = static_cast<RotationDirection>(2);
   ExpectInvalid(o, "rotation");
   o = {};
   o.cot_clamp = 1e-300;  // tiny but positive: allowed
@@ -871,7 +871,7 @@ TEST(ExactBearingsTest, MatchesAtan2AndWraps) {
     const double theta = 4.0 * RandomHeading(rng);  // also outside (-pi, pi]
     const BearingTriplet truth = TrueBearings(b, p, theta);
     const BearingTriplet ccw = ExactBearings(b, {p, theta});
-    const BearingTriplet cw = ExactBearings(b, {p, theta}, SensorRotation::kClockwise);
+    const BearingTriplet cw = ExactBearings(b, {p, theta}, RotationDirection::kClockwise);
     for (std::size_t i = 0; i < 3; ++i) {
       EXPECT_GT(ccw[i], -kPi);
       EXPECT_LE(ccw[i], kPi);

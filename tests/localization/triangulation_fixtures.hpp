@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "localization/total.hpp"
 
 namespace totalsim::localization::testing {

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "render/renderer.hpp"
 #include "render_test_util.hpp"
 

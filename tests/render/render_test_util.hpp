@@ -34,19 +34,19 @@ inline SceneDescription KnownScene() {
   // Wider wheels and turret than the default robot, so that their interiors cover whole pixels.
   scene.robot.wheel_width_m = 0.05;
   scene.robot.turret_radius_m = 0.05;
-  sim::ObstacleConfig box;
-  box.type = sim::ObstacleConfig::Type::kBox;
+  ObstacleConfig box;
+  box.type = ObstacleConfig::Type::kBox;
   box.p_W = {1.5, 1.5};
   box.size_m = {0.3, 0.2};
   box.yaw_rad = 0.3;
-  sim::ObstacleConfig cyl;
+  ObstacleConfig cyl;
   cyl.p_W = {-1.5, 1.5};
   cyl.radius_m = 0.12;
   scene.arena.obstacles = {box, cyl};
   const int ids[3] = {1, 2, 5};
   const Eigen::Vector2d p[3] = {{0.0, 1.2}, {-1.04, -0.6}, {1.04, -0.6}};
   for (int i = 0; i < 3; ++i) {
-    sim::BeaconConfig b;
+    BeaconConfig b;
     b.id = ids[i];
     b.p_W = p[i];
     b.radius_m = 0.03;

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "render/example_scene.hpp"
 #include "render/style.hpp"
 #include "render_test_util.hpp"
@@ -54,7 +54,7 @@ TEST_F(RendererTest, TopViewBeaconsShowTheirPaletteColour) {
   const RenderOptions options = SmallOptions();
   const Image image = renderer().Render(scene, KnownFrame(), options);
   const Camera camera = ComputeCamera(scene, options);
-  for (const sim::BeaconConfig& b : scene.beacons) {
+  for (const BeaconConfig& b : scene.beacons) {
     const Eigen::Vector2d px = camera.ProjectToPixel({b.p_W.x(), b.p_W.y(), 0.0});
     const Rgba8 got = PixelAt(image, px);
     EXPECT_TRUE(Near(got, BeaconColor(b.id)))
@@ -152,7 +152,7 @@ TEST_F(RendererTest, PerspectiveBeaconTopsHaveTheirHue) {
     const Eigen::Vector3d v(c.r, c.g, c.b);
     return Eigen::Vector3d(v / std::max(1.0, v.sum()));
   };
-  for (const sim::BeaconConfig& b : scene.beacons) {
+  for (const BeaconConfig& b : scene.beacons) {
     // Just below the top of the pole, on its axis: the side facing the camera.
     const Eigen::Vector2d px = camera.ProjectToPixel({b.p_W.x(), b.p_W.y(), b.height_m * 0.8});
     const Rgba8 got = PixelAt(image, px);
@@ -212,7 +212,7 @@ TEST_F(RendererTest, SupersamplingAlsoDrawsExactColours) {
   EXPECT_EQ(renderer().last_antialiasing().msaa_samples, 0);
   EXPECT_EQ(renderer().last_antialiasing().supersampling, 2);
   const Camera camera = ComputeCamera(scene, options);
-  for (const sim::BeaconConfig& b : scene.beacons) {
+  for (const BeaconConfig& b : scene.beacons) {
     const Rgba8 got = PixelAt(image, camera.ProjectToPixel({b.p_W.x(), b.p_W.y(), 0.0}));
     EXPECT_TRUE(Near(got, BeaconColor(b.id))) << b.id << ": " << ToString(got);
   }
@@ -238,7 +238,7 @@ TEST_F(RendererTest, TopViewMultisampledMatchesAnalyticInsideShapes) {
   const Image image = renderer().Render(scene, KnownFrame(), options);
   EXPECT_FALSE(renderer().last_antialiasing().analytic);
   const Camera camera = ComputeCamera(scene, options);
-  for (const sim::BeaconConfig& b : scene.beacons) {
+  for (const BeaconConfig& b : scene.beacons) {
     const Rgba8 got = PixelAt(image, camera.ProjectToPixel({b.p_W.x(), b.p_W.y(), 0.0}));
     EXPECT_TRUE(Near(got, BeaconColor(b.id))) << b.id << ": " << ToString(got);
   }

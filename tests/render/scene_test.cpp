@@ -1,5 +1,5 @@
 // Tests of render/scene.* (validation naming the field), render/camera.* (layout) and the
-// header-only adapter render/scene_from_scenario.hpp.
+// header-only adapter apps/totalsim/scene_from_scenario.hpp.
 #include "render/scene.hpp"
 
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "render/camera.hpp"
-#include "render/scene_from_scenario.hpp"
+#include "apps/totalsim/scene_from_scenario.hpp"
 #include "render_test_util.hpp"
 
 namespace totalsim::render {

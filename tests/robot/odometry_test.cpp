@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::robot {
 namespace {

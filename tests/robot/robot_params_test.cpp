@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 
 namespace totalsim::robot {
 namespace {

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <utility>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "robot/waypoint_follower.hpp"
 #include "sim/test_scene.hpp"
 #include "sim/world.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 
 namespace totalsim::robot {
 namespace {

@@ -64,7 +64,7 @@ TEST(ClosedLoopTest, SensorAndLocalizationKeysFillTheStructs) {
           "  odometry_noise: {position_var_per_m: 2e-4}\n  reinit_after_rejections: 0\n",
       "x.yaml");
   ASSERT_TRUE(s.sensor);
-  EXPECT_EQ(s.sensor->direction, sensor::TurretDirection::kCw);
+  EXPECT_EQ(s.sensor->direction, RotationDirection::kClockwise);
   EXPECT_EQ(s.sensor->rays_per_rev, 720);
   EXPECT_EQ(s.sensor->encoder_ticks_per_rev, 4096);
   EXPECT_EQ(s.sensor->angle_noise_std_deg, 0.2);

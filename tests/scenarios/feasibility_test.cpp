@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "localization/geometry.hpp"
-#include "localization/validation.hpp"
+#include "core/geometry.hpp"
+#include "core/validation.hpp"
 #include "robot/robot.hpp"
 #include "scenarios/loader_support.hpp"
 #include "scenarios/scenario_loader.hpp"
@@ -48,8 +48,8 @@ TEST(FeasibilityTest, FootprintOfTheDefaultRobotMatchesDiffDriveBody) {
 /// is moved in 0.2 s with its wheels held still (m).
 double PushedBy(const Pose2& X_WB) {
   const sim::PhysicsParams physics;
-  const sim::ArenaConfig arena;
-  std::vector<sim::BeaconConfig> beacons(3);
+  const ArenaConfig arena;
+  std::vector<BeaconConfig> beacons(3);
   for (int i = 0; i < 3; ++i) {
     beacons[static_cast<std::size_t>(i)].id = i + 1;
     beacons[static_cast<std::size_t>(i)].p_W = {-10.0 + 10.0 * i, 10.0};
@@ -65,8 +65,8 @@ TEST(FeasibilityTest, FootprintIsWhatTheWallsOfTheSimulationHit) {
   // The chassis front is 0.075 m ahead of B, the wheel spheres reach 0.2 m to the side: 2 mm
   // clear of the wall at 2 m the robot rests; 1 cm into it, Bullet pushes it out.
   const robot::RobotParams robot;
-  const sim::ArenaConfig arena;
-  const std::vector<sim::BeaconConfig> beacons;
+  const ArenaConfig arena;
+  const std::vector<BeaconConfig> beacons;
   const FootprintChecker checker(robot, arena, beacons);
   // Millimetres: far above the settling of a robot at rest, far below a push out of a wall.
   constexpr double kAtRest_m = 1e-4;
@@ -231,16 +231,16 @@ TEST(FeasibilityTest, WaypointsTheRobotCannotStandOn) {
 
 TEST(FeasibilityTest, CheckerFindsTheFirstObstacleAmongMany) {
   robot::RobotParams robot;
-  sim::ArenaConfig arena;
+  ArenaConfig arena;
   arena.size_m = {100.0, 100.0};
   for (int i = 0; i < 200; ++i) {
-    sim::ObstacleConfig o;
+    ObstacleConfig o;
     o.p_W = {-40.0 + 0.4 * i, 10.0};
     arena.obstacles.push_back(o);
   }
   arena.obstacles[150].p_W = {5.0, 0.3};  // reaches y = 0.2 at x = 5 (radius 0.1)
   arena.obstacles[170].p_W = {5.0, -0.25};
-  const std::vector<sim::BeaconConfig> beacons;
+  const std::vector<BeaconConfig> beacons;
   const FootprintChecker checker(robot, arena, beacons);
   EXPECT_FALSE(checker.Conflict({{0.0, 0.0}, 0.0}).has_value());
   const auto why = checker.Conflict({{5.0, 0.0}, 0.0});
@@ -252,13 +252,13 @@ TEST(FeasibilityTest, CheckerFindsTheFirstObstacleAmongMany) {
 TEST(FeasibilityTest, CrowdedScenesAreBounded) {
   // 100 pillars just beside the route: every pose needs an exact test against each of them.
   robot::RobotParams robot;
-  sim::ArenaConfig arena;
+  ArenaConfig arena;
   for (int i = 0; i < 100; ++i) {
-    sim::ObstacleConfig o;
+    ObstacleConfig o;
     o.p_W = {1e-6 * i, 0.35};  // 0.05 m clear of the wheel spheres at y = 0.2
     arena.obstacles.push_back(o);
   }
-  const std::vector<sim::BeaconConfig> beacons;
+  const std::vector<BeaconConfig> beacons;
   const FootprintChecker checker(robot, arena, beacons, /*max_tests=*/250);
   EXPECT_FALSE(checker.Conflict({{0.0, 0.0}, 0.0}).has_value());
   EXPECT_FALSE(checker.Conflict({{1e-3, 0.0}, 0.0}).has_value());

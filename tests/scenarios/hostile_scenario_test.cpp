@@ -86,9 +86,9 @@ std::string WithBeacons(std::size_t n) {
 }
 
 TEST(HostileScenarioTest, TenThousandPillarsLoadAndOneMoreIsRejected) {
-  const Scenario s = LoadScenarioString(WithPillars(sim::kMaxObstacles), "x.yaml");
+  const Scenario s = LoadScenarioString(WithPillars(kMaxObstacles), "x.yaml");
   EXPECT_EQ(s.arena.obstacles.size(), 10000u);
-  EXPECT_THAT(ErrorOf(WithPillars(sim::kMaxObstacles + 1)),
+  EXPECT_THAT(ErrorOf(WithPillars(kMaxObstacles + 1)),
               HasSubstr("arena.obstacles: 10001 given, at most 10000 are allowed"));
 }
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/geometry.hpp"
+#include "core/geometry.hpp"
 #include "scenarios/scenario_loader.hpp"
 
 namespace totalsim::scenarios {

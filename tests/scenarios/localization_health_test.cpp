@@ -19,21 +19,21 @@ class PredictPassTest : public ::testing::Test {
  protected:
   PredictPassTest() : world_(sim::PhysicsParams{}, Arena(), Beacons()) {}
 
-  static sim::ArenaConfig Arena() {
-    sim::ArenaConfig arena;
-    sim::ObstacleConfig pillar;
+  static ArenaConfig Arena() {
+    ArenaConfig arena;
+    ObstacleConfig pillar;
     pillar.p_W = {-1.0, 0.0};
     pillar.radius_m = 0.1;
     pillar.height_m = 0.5;
     arena.obstacles.push_back(pillar);
     return arena;
   }
-  static std::vector<sim::BeaconConfig> Beacons() {
+  static std::vector<BeaconConfig> Beacons() {
     const std::pair<int, Eigen::Vector2d> at[] = {
         {1, {0.0, 1.5}}, {2, {0.5, 3.0}}, {3, {1.5, 0.0}}, {4, {1.0, 0.0}}, {5, {-1.5, 0.0}}};
-    std::vector<sim::BeaconConfig> beacons;
+    std::vector<BeaconConfig> beacons;
     for (const auto& [id, p_W] : at) {
-      sim::BeaconConfig b;
+      BeaconConfig b;
       b.id = id;
       b.p_W = p_W;
       beacons.push_back(b);
@@ -103,14 +103,14 @@ TEST_F(PredictPassTest, ABeamAboveTheTopNeverSeesIt) {
 class LocalizationHealthTest : public ::testing::Test {
  protected:
   LocalizationHealthTest() {
-    sim::ObstacleConfig pillar;
+    ObstacleConfig pillar;
     pillar.p_W = {-1.0, 0.0};
     pillar.radius_m = 0.1;
     scenario_.arena.obstacles.push_back(pillar);
     const std::pair<int, Eigen::Vector2d> at[] = {
         {1, {0.0, 1.5}}, {2, {-1.0, 0.0}}, {3, {1.0, 0.0}}, {4, {1.03, 0.0}}};
     for (const auto& [id, p_W] : at) {
-      sim::BeaconConfig b;
+      BeaconConfig b;
       b.id = id;
       b.p_W = p_W;
       scenario_.beacons.push_back(b);

@@ -57,9 +57,9 @@ Scenario Load(const std::string& yaml, const std::vector<Override>& overrides = 
 }
 
 /// Angular gaps (deg) between the beacons seen from the origin, sorted ascending.
-std::vector<double> GapsDeg(const std::vector<sim::BeaconConfig>& beacons) {
+std::vector<double> GapsDeg(const std::vector<BeaconConfig>& beacons) {
   std::vector<double> angles;
-  for (const sim::BeaconConfig& b : beacons) angles.push_back(std::atan2(b.p_W.y(), b.p_W.x()));
+  for (const BeaconConfig& b : beacons) angles.push_back(std::atan2(b.p_W.y(), b.p_W.x()));
   std::sort(angles.begin(), angles.end());
   std::vector<double> gaps;
   for (std::size_t i = 0; i < angles.size(); ++i) {
@@ -147,7 +147,7 @@ TEST(PlacementProblemTest, PillarBetweenPointAndBeaconMakesItInvisible) {
   const PlacementProblem open(Load(yaml));
   const PlacementProblem blocked(Load(yaml, pillar));
   ASSERT_EQ(blocked.points().size(), 2u);
-  const std::vector<sim::BeaconConfig> beacons = blocked.start_beacons();
+  const std::vector<BeaconConfig> beacons = blocked.start_beacons();
   const LayoutQuality with = blocked.Evaluate(beacons, true);
   const LayoutQuality without = open.Evaluate(beacons, true);
   const std::size_t behind = blocked.points()[0].y() < 0.3 ? 0 : 1;
@@ -178,7 +178,7 @@ TEST(PlacementProblemTest, WallRegionKeepsBeaconsOnTheInnerFaces) {
   s.place.region = PlaceConfig::Region::kWalls;
   const PlacementProblem problem(s);
   for (double u = 0.0; u < 1.0; u += 0.037) {
-    const sim::BeaconConfig b = problem.LayoutAt({u, u, u})[0];
+    const BeaconConfig b = problem.LayoutAt({u, u, u})[0];
     const double to_wall = 2.0 - std::max(std::abs(b.p_W.x()), std::abs(b.p_W.y()));
     EXPECT_NEAR(to_wall, b.radius_m, 1e-12) << u;  // the beacon touches the face
     EXPECT_NEAR(problem.ParametersOf({b, b, b})[0], u, 1e-12);
@@ -290,7 +290,7 @@ TEST(PlacementTest, ABeaconOnTheRobotIsInfeasible) {
 TEST(PlacementTest, PlacementYamlLoadsWithTheNewBeacons) {
   const Scenario s = Load(kSymmetric);
   const PlacementProblem problem(s);
-  const std::vector<sim::BeaconConfig> moved = problem.LayoutAt({0.1, 0.45, 0.8});
+  const std::vector<BeaconConfig> moved = problem.LayoutAt({0.1, 0.45, 0.8});
   const Scenario placed = Load(PlacementYaml(kSymmetric, moved));
   ASSERT_EQ(placed.beacons.size(), moved.size());
   for (std::size_t i = 0; i < moved.size(); ++i) {

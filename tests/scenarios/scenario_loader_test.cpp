@@ -194,7 +194,7 @@ TEST(ScenarioLoaderTest, AbsentKeysKeepTheStructDefaults) {
   EXPECT_EQ(s.robot.wheel_radius_m, defaults.robot.wheel_radius_m);
   EXPECT_EQ(s.robot.encoder_ticks_per_rev, defaults.robot.encoder_ticks_per_rev);
   EXPECT_EQ(s.controller.speed_m_s, defaults.controller.speed_m_s);
-  EXPECT_EQ(s.beacons[0].radius_m, sim::BeaconConfig{}.radius_m);
+  EXPECT_EQ(s.beacons[0].radius_m, BeaconConfig{}.radius_m);
   EXPECT_FALSE(s.expect.position_rmse_m.has_value());
   EXPECT_EQ(s.output.sample_hz, defaults.output.sample_hz);
 }
@@ -209,7 +209,7 @@ TEST(ScenarioLoaderTest, DegreeKeysBecomeRadians) {
   const Scenario s = LoadScenarioString(yaml, "x.yaml");
   EXPECT_DOUBLE_EQ(s.start_W.theta, kPi / 2);
   ASSERT_EQ(s.arena.obstacles.size(), 1u);
-  EXPECT_EQ(s.arena.obstacles[0].type, sim::ObstacleConfig::Type::kBox);
+  EXPECT_EQ(s.arena.obstacles[0].type, ObstacleConfig::Type::kBox);
   EXPECT_DOUBLE_EQ(s.arena.obstacles[0].yaw_rad, -kPi / 4);
   EXPECT_EQ(s.arena.obstacles[0].size_m, Eigen::Vector2d(0.1, 0.2));
 }

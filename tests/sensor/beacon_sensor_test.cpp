@@ -8,8 +8,8 @@
 #include <map>
 #include <vector>
 
-#include "localization/geometry.hpp"
-#include "localization/validation.hpp"
+#include "core/geometry.hpp"
+#include "core/validation.hpp"
 #include "robot/robot.hpp"
 #include "sim/test_scene.hpp"
 #include "sim/world.hpp"
@@ -17,7 +17,6 @@
 namespace totalsim::sensor {
 namespace {
 
-using localization::BeaconDetection;
 
 /// Physics step of the tests (s): the default 1 kHz, 36 rays per step at 3600 rays, 10 Hz.
 constexpr double kStepS = 0.001;
@@ -52,7 +51,7 @@ double TrueBearing(const BeaconSensor& sensor, const Pose2& X_WB, const Eigen::V
 }
 
 Eigen::Vector2d BeaconPosition(const sim::World& world, int id) {
-  for (const sim::BeaconConfig& b : world.beacons()) {
+  for (const BeaconConfig& b : world.beacons()) {
     if (b.id == id) return b.p_W;
   }
   ADD_FAILURE() << "no beacon " << id;
@@ -91,13 +90,13 @@ TEST_F(BeaconSensorTest, StaticRobotSeesEachBeaconAtItsTrueBearing) {
   struct Case {
     Pose2 X_WB;
     double x_m, y_m, initial_angle_deg;
-    TurretDirection direction;
+    RotationDirection direction;
   };
   const std::vector<Case> cases = {
-      {X_WB_, 0.0, 0.0, 0.0, TurretDirection::kCcw},
-      {X_WB_, 0.0, 0.0, 0.0, TurretDirection::kCw},
-      {{Eigen::Vector2d(-2.0, 3.0), -2.0}, 0.1, -0.05, 37.0, TurretDirection::kCcw},
-      {{Eigen::Vector2d(3.0, -1.5), 2.5}, -0.08, 0.03, -90.0, TurretDirection::kCw},
+      {X_WB_, 0.0, 0.0, 0.0, RotationDirection::kCounterClockwise},
+      {X_WB_, 0.0, 0.0, 0.0, RotationDirection::kClockwise},
+      {{Eigen::Vector2d(-2.0, 3.0), -2.0}, 0.1, -0.05, 37.0, RotationDirection::kCounterClockwise},
+      {{Eigen::Vector2d(3.0, -1.5), 2.5}, -0.08, 0.03, -90.0, RotationDirection::kClockwise},
   };
   for (const Case& c : cases) {
     SensorParams params = Exact();
@@ -120,7 +119,7 @@ TEST_F(BeaconSensorTest, StaticRobotSeesEachBeaconAtItsTrueBearing) {
 }
 
 TEST_F(BeaconSensorTest, TheBeamPointsAtTheBeaconAtTheDetectionTime) {
-  for (const TurretDirection direction : {TurretDirection::kCcw, TurretDirection::kCw}) {
+  for (const RotationDirection direction : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
     SensorParams params = Exact();
     params.direction = direction;
     BeaconSensor sensor(params, 1);
@@ -177,7 +176,7 @@ TEST_F(BeaconSensorTest, NoiseSpreadMatchesTheConfiguredStd) {
 }
 
 TEST_F(BeaconSensorTest, OneDetectionPerBeaconPerRevolution) {
-  for (const TurretDirection direction : {TurretDirection::kCcw, TurretDirection::kCw}) {
+  for (const RotationDirection direction : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
     SensorParams params = Exact();
     params.direction = direction;
     BeaconSensor sensor(params, 1);
@@ -195,7 +194,7 @@ TEST_F(BeaconSensorTest, OneDetectionPerBeaconPerRevolution) {
 TEST_F(BeaconSensorTest, ClockwiseGivesTheSameBearingsInReverseOrder) {
   SensorParams ccw = Exact();
   SensorParams cw = Exact();
-  cw.direction = TurretDirection::kCw;
+  cw.direction = RotationDirection::kClockwise;
   BeaconSensor ccw_sensor(ccw, 1);
   BeaconSensor cw_sensor(cw, 1);
   const std::vector<BeaconDetection> a = RunStatic(world_, ccw_sensor, X_WB_, 0.1);
@@ -215,11 +214,11 @@ TEST_F(BeaconSensorTest, ClockwiseGivesTheSameBearingsInReverseOrder) {
   }
 }
 
-TEST_F(BeaconSensorTest, BeamAngleFollowsTheTurretDirection) {
+TEST_F(BeaconSensorTest, BeamAngleFollowsTheRotationDirection) {
   SensorParams params = Exact();
   params.initial_angle_deg = 30.0;
   BeaconSensor ccw(params, 1);
-  params.direction = TurretDirection::kCw;
+  params.direction = RotationDirection::kClockwise;
   BeaconSensor cw(params, 1);
   // A quarter revolution at 10 Hz takes 25 ms.
   EXPECT_NEAR(ccw.TurretAngleAt(0.0), DegToRad(30.0), kAngleRoundingRad);
@@ -231,9 +230,9 @@ TEST_F(BeaconSensorTest, BeamAngleFollowsTheTurretDirection) {
 }
 
 TEST(BeaconSensorSceneTest, ObstacleBetweenRobotAndBeaconHidesIt) {
-  sim::ArenaConfig arena = sim::testing::LargeArena();
+  ArenaConfig arena = sim::testing::LargeArena();
   const Pose2 X_WB{Eigen::Vector2d(0.5, 1.0), 0.3};
-  sim::ObstacleConfig post;  // a 0.1 m cylinder, 0.5 m tall, halfway to beacon 10
+  ObstacleConfig post;  // a 0.1 m cylinder, 0.5 m tall, halfway to beacon 10
   post.p_W = 0.5 * (X_WB.p + Eigen::Vector2d(6.5, 0.0));
   arena.obstacles.push_back(post);
   const sim::World world(sim::PhysicsParams{}, arena, sim::testing::ThreeBeacons());
@@ -247,19 +246,19 @@ TEST(BeaconSensorSceneTest, PartlyOccludedBeaconIsSeenAtTheMiddleOfItsVisiblePar
   // The post of radius 0.1 m at (1, -0.1) is tangent to the x axis at (1, 0): it hides every
   // direction below 0 up to past the beacon's lower edge, so the visible part is
   // [0, asin(0.1 / 3)] and its middle is at half that angle.
-  sim::ArenaConfig arena = sim::testing::LargeArena();
-  sim::ObstacleConfig post;
+  ArenaConfig arena = sim::testing::LargeArena();
+  ObstacleConfig post;
   post.p_W = Eigen::Vector2d(1.0, -0.1);
   post.radius_m = 0.1;
   arena.obstacles.push_back(post);
-  std::vector<sim::BeaconConfig> beacons = sim::testing::ThreeBeacons();
+  std::vector<BeaconConfig> beacons = sim::testing::ThreeBeacons();
   beacons.push_back({});
   beacons.back().id = 1;
   beacons.back().p_W = Eigen::Vector2d(3.0, 0.0);
   beacons.back().radius_m = 0.1;
   const sim::World world(sim::PhysicsParams{}, arena, beacons);
   const double expected = 0.5 * std::asin(0.1 / 3.0);
-  for (const TurretDirection direction : {TurretDirection::kCcw, TurretDirection::kCw}) {
+  for (const RotationDirection direction : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
     SensorParams params = Exact();
     params.direction = direction;
     params.initial_angle_deg = 180.0;  // start away from the beacon
@@ -379,7 +378,7 @@ TEST_F(BeaconSensorTest, PassAcrossTheTurretWrapIsOneDetection) {
   const Eigen::Vector2d p_B10(6.5, 0.0);
   const Eigen::Vector2d d = p_B10 - X_WB_.p;
   const Pose2 X_WB{X_WB_.p, std::atan2(d.y(), d.x())};
-  for (const TurretDirection direction : {TurretDirection::kCcw, TurretDirection::kCw}) {
+  for (const RotationDirection direction : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
     SensorParams params = Exact();
     params.direction = direction;
     params.initial_angle_deg = 90.0;
@@ -396,7 +395,7 @@ TEST_F(BeaconSensorTest, PassAcrossTheTurretWrapIsOneDetection) {
 TEST_F(BeaconSensorTest, AdjacentBeaconsEndEachOthersPass) {
   // Beacon 20 right behind beacon 21 as seen from the origin, overlapping it in angle: the
   // first-hit rule splits the interval, and the far one is seen only beside the near one.
-  std::vector<sim::BeaconConfig> beacons(2);
+  std::vector<BeaconConfig> beacons(2);
   beacons[0].id = 20;
   beacons[0].p_W = Eigen::Vector2d(4.0, 0.0);
   beacons[0].radius_m = 0.1;
@@ -441,7 +440,7 @@ Pose2 PoseAt(const std::vector<TimedPose>& track, double t_s) {
 }
 
 TEST(BeaconSensorMovingTest, TurningRobotBearingsMatchTheTruthAtTheDetectionTime) {
-  for (const TurretDirection direction : {TurretDirection::kCcw, TurretDirection::kCw}) {
+  for (const RotationDirection direction : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
     sim::World world(sim::PhysicsParams{}, sim::testing::LargeArena(),
                      sim::testing::ThreeBeacons());
     robot::Robot robot(world, robot::RobotParams{}, Pose2{}, 1);
@@ -486,7 +485,7 @@ TEST(BeaconSensorMovingTest, TurningRobotBearingsMatchTheTruthAtTheDetectionTime
     // Rolling scan: the same beacon comes back after T = 2 pi / (2 pi f + s omega), s = +1 for
     // a counter-clockwise turret. Each detection time is good to half a ray period of the
     // relative sweep (~1.4e-5 s); the yaw rate wobbles by a few percent (5e-5 s margin).
-    const double s = direction == TurretDirection::kCcw ? 1.0 : -1.0;
+    const double s = direction == RotationDirection::kCounterClockwise ? 1.0 : -1.0;
     const double period = kTwoPi / (kTwoPi * params.rotation_hz + s * kOmega);
     std::map<int, double> last_t;
     for (const BeaconDetection& d : detections) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "sim/test_scene.hpp"
 
 namespace totalsim::sensor {
@@ -21,14 +21,14 @@ TEST(SensorParamsTest, DefaultsAreValid) {
 }
 
 TEST(SensorParamsTest, DirectionRoundTripsThroughItsYamlSpelling) {
-  for (const TurretDirection direction : {TurretDirection::kCcw, TurretDirection::kCw}) {
-    EXPECT_EQ(ParseTurretDirection(ToString(direction)), direction);
+  for (const RotationDirection direction : {RotationDirection::kCounterClockwise, RotationDirection::kClockwise}) {
+    EXPECT_EQ(ParseRotationDirection(ToString(direction)), direction);
   }
-  EXPECT_EQ(ToString(TurretDirection::kCcw), "ccw");
-  EXPECT_EQ(ToString(TurretDirection::kCw), "cw");
-  EXPECT_FALSE(ParseTurretDirection("CW").has_value());
-  EXPECT_FALSE(ParseTurretDirection("clockwise").has_value());
-  EXPECT_FALSE(ParseTurretDirection("").has_value());
+  EXPECT_EQ(ToString(RotationDirection::kCounterClockwise), "ccw");
+  EXPECT_EQ(ToString(RotationDirection::kClockwise), "cw");
+  EXPECT_FALSE(ParseRotationDirection("CW").has_value());
+  EXPECT_FALSE(ParseRotationDirection("clockwise").has_value());
+  EXPECT_FALSE(ParseRotationDirection("").has_value());
 }
 
 struct BadValue {
@@ -43,7 +43,7 @@ TEST(SensorParamsTest, ValidateRejectsBadValuesNamingTheField) {
       {"rotation_hz", [](SensorParams& p) { p.rotation_hz = 0.0; }},
       {"rotation_hz", [](SensorParams& p) { p.rotation_hz = 1000.5; }},
       {"rotation_hz", [&](SensorParams& p) { p.rotation_hz = nan; }},
-      {"direction", [](SensorParams& p) { p.direction = static_cast<TurretDirection>(7); }},
+      {"direction", [](SensorParams& p) { p.direction = static_cast<RotationDirection>(7); }},
       {"rays_per_rev", [](SensorParams& p) { p.rays_per_rev = 7; }},
       {"rays_per_rev", [](SensorParams& p) { p.rays_per_rev = 1000001; }},
       {"encoder_ticks_per_rev", [](SensorParams& p) { p.encoder_ticks_per_rev = 0; }},
@@ -92,7 +92,7 @@ TEST(SensorParamsTest, BoundsAreInclusiveWhereDocumented) {
 
 TEST(SensorParamsTest, BeamAboveABeaconTopIsRejected) {
   SensorParams params;
-  std::vector<sim::BeaconConfig> beacons = sim::testing::ThreeBeacons();
+  std::vector<BeaconConfig> beacons = sim::testing::ThreeBeacons();
   beacons[1].height_m = 0.25;  // exactly at the beam: the beam would graze its top
   try {
     params.ValidateAgainst(beacons);

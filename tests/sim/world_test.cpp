@@ -9,7 +9,7 @@
 #include <tuple>
 #include <vector>
 
-#include "localization/validation.hpp"
+#include "core/validation.hpp"
 #include "sim/test_scene.hpp"
 
 namespace totalsim::sim {

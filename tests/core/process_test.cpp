@@ -1,5 +1,5 @@
-// Tests of scenarios/executables.*: the one PATH rule of the commands' external programs.
-#include "scenarios/executables.hpp"
+// Tests of core/process.*: the one PATH rule of the commands' external programs, and spawning.
+#include "core/process.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>

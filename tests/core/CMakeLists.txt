@@ -1,0 +1,1 @@
+totalsim_tests_in_directory(DEPS totalsim_core)
