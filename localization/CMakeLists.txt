@@ -1,5 +1,5 @@
 # Pure math on Eigen: no Bullet, no OSMesa. Usable on a real robot.
+file(GLOB _localization_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 totalsim_component(totalsim_localization
-  SOURCES total.cpp total_batch.cpp baselines.cpp error_map.cpp pose_ekf.cpp beacon_localizer.cpp
-          layout_quality.cpp
+  SOURCES ${_localization_sources}
   DEPS totalsim_core Eigen3::Eigen)

@@ -12,9 +12,12 @@ if(TOTALSIM_HAVE_EGL)
   list(APPEND _backend_sources egl_context.cpp)
   list(APPEND _backend_deps PkgConfig::EGL)
 endif()
+# Every .cpp of the folder but the back ends, which are built only when their library is found.
+file(GLOB _render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM _render_sources ${CMAKE_CURRENT_SOURCE_DIR}/osmesa_context.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/egl_context.cpp)
 totalsim_component(totalsim_render
-  SOURCES camera.cpp example_scene.cpp font_atlas.cpp gl_entry_points.cpp mesh_builder.cpp
-          offscreen_context.cpp png_io.cpp renderer.cpp scene.cpp ${_backend_sources}
+  SOURCES ${_render_sources} ${_backend_sources}
   DEPS totalsim_core Eigen3::Eigen
   PRIVATE_DEPS ${_backend_deps} PkgConfig::FREETYPE PNG::PNG)
 target_compile_definitions(totalsim_render PRIVATE
