@@ -8,12 +8,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <optional>
+#include <stdexcept>
+#include <vector>
 #include <string>
 
 #include "cli_support.hpp"
 
-namespace totalsim::scenarios {
+namespace totalsim {
 namespace {
 
 namespace fs = std::filesystem;
@@ -79,5 +82,95 @@ TEST(FindOnPathTest, NoPathFindsNothing) {
   EXPECT_EQ(FindOnPath("sh"), std::nullopt);
 }
 
+TEST(RunProcessTest, ReportsTheExitStatusAndRedirectsBothStreams) {
+  const testing::TempDir tmp("totalsim_run_process");
+  const std::string out = (tmp.path() / "out.txt").string();
+  const std::string err = (tmp.path() / "err.txt").string();
+  ProcessOptions options;
+  options.stdout_path = out;
+  options.stderr_path = err;
+  const ProcessResult result =
+      RunProcess({"/bin/sh", "-c", "echo to-out; echo to-err >&2; exit 3"}, options);
+  EXPECT_TRUE(result.started);
+  EXPECT_FALSE(result.ok());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_EQ(result.signal, 0);
+  EXPECT_EQ(result.Describe(), "exit 3");
+  EXPECT_EQ(testing::ReadFile(out), "to-out\n");
+  EXPECT_EQ(testing::ReadFile(err), "to-err\n");
+}
+
+TEST(RunProcessTest, SharedOutputFileKeepsBothStreamsInOrder) {
+  const testing::TempDir tmp("totalsim_run_process");
+  ProcessOptions options;
+  options.stdout_path = (tmp.path() / "log.txt").string();
+  options.stderr_path = options.stdout_path;
+  EXPECT_TRUE(RunProcess({"/bin/sh", "-c", "echo a; echo b >&2; echo c"}, options).ok());
+  EXPECT_EQ(testing::ReadFile(tmp.path() / "log.txt"), "a\nb\nc\n");
+}
+
+TEST(RunProcessTest, RunsInTheWorkingDirectoryWithRelativeRedirections) {
+  const testing::TempDir tmp("totalsim_run_process");
+  ProcessOptions options;
+  options.working_directory = tmp.path().string();
+  options.stdout_path = "relative.txt";  // opened after the chdir
+  EXPECT_TRUE(RunProcess({"/bin/sh", "-c", "pwd"}, options).ok());
+  EXPECT_EQ(fs::path(testing::ReadFile(tmp.path() / "relative.txt").substr(0, tmp.path().string().size())),
+            fs::canonical(tmp.path()));
+}
+
+TEST(RunProcessTest, AProgramThatCannotStartSaysWhy) {
+  const ProcessResult result = RunProcess({"/nonexistent/program"});
+  EXPECT_FALSE(result.started);
+  EXPECT_FALSE(result.ok());
+  EXPECT_NE(result.Describe().find("/nonexistent/program"), std::string::npos) << result.Describe();
+  EXPECT_FALSE(RunProcess({}).ok());
+}
+
+TEST(RunProcessTest, ReportsTheSignalThatKilledTheChild) {
+  const ProcessResult result = RunProcess({"/bin/sh", "-c", "kill -9 $$"});
+  EXPECT_TRUE(result.started);
+  EXPECT_EQ(result.signal, 9);
+  EXPECT_EQ(result.Describe(), "killed by signal 9");
+}
+
+TEST(RunProcessTest, StandardInputIsEmpty) {
+  const testing::TempDir tmp("totalsim_run_process");
+  ProcessOptions options;
+  options.stdout_path = (tmp.path() / "stdin.txt").string();
+  EXPECT_TRUE(RunProcess({"/bin/sh", "-c", "cat"}, options).ok());
+  EXPECT_EQ(testing::ReadFile(tmp.path() / "stdin.txt"), "");
+}
+
+TEST(RunProcessesTest, ReturnsEveryResultInCommandOrderWhateverTheParallelism) {
+  std::vector<std::vector<std::string>> commands;
+  for (int i = 0; i < 7; ++i) commands.push_back({"/bin/sh", "-c", "exit " + std::to_string(i)});
+  for (const std::size_t parallel : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{20}}) {
+    const std::vector<ProcessResult> results = RunProcesses(commands, {}, parallel);
+    ASSERT_EQ(results.size(), commands.size());
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(results[static_cast<std::size_t>(i)].exit_code, i) << parallel;
+  }
+  EXPECT_THROW(RunProcesses(commands, std::vector<ProcessOptions>(2), 2), std::invalid_argument);
+}
+
+TEST(RunProcessesTest, RunsAtMostTheGivenNumberAtOnce) {
+  // Each child appends "+" on start and "-" on exit to one file under a lock-free O_APPEND
+  // write; with 2 at a time the running count never exceeds 2.
+  const testing::TempDir tmp("totalsim_run_processes");
+  const std::string log = (tmp.path() / "log").string();
+  std::vector<std::vector<std::string>> commands(
+      6, {"/bin/sh", "-c", "printf + >> '" + log + "'; sleep 0.05; printf - >> '" + log + "'"});
+  const std::vector<ProcessResult> results = RunProcesses(commands, {}, 2);
+  for (const ProcessResult& r : results) EXPECT_TRUE(r.ok()) << r.Describe();
+  const std::string events = testing::ReadFile(log);
+  ASSERT_EQ(events.size(), 12u) << events;
+  int running = 0, most = 0;
+  for (char c : events) {
+    running += c == '+' ? 1 : -1;
+    most = std::max(most, running);
+  }
+  EXPECT_EQ(most, 2) << events;
+}
+
 }  // namespace
-}  // namespace totalsim::scenarios
+}  // namespace totalsim
