@@ -5,9 +5,13 @@ function(totalsim_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} totalsim_test_support GTest::gtest_main GTest::gmock
                                         totalsim_warnings)
+  # Test code itself is not optimized much: its compile time is mostly code generation for the
+  # GoogleTest macros (a precompiled header saved nothing measurable), and only the libraries'
+  # optimization level matters for speed and for the results (see README, determinism).
+  # Under the sanitizers -O0 compiles a test file in about 60 % of the time of -O1.
   if(TOTALSIM_SANITIZE)
-    # Test code itself at -O1 under the sanitizers: it compiles in 2/3 of the time, and only the
-    # libraries' optimization level matters for the results (see README, determinism).
+    target_compile_options(${name} PRIVATE -O0)
+  else()
     target_compile_options(${name} PRIVATE -O1)
   endif()
   if(NOT ARG_LABELS)
