@@ -2,7 +2,8 @@
 /// The `render:` section of a scenario: which pictures `totalsim run` draws of the run
 /// (snapshots at given simulated times, a snapshot every N seconds, a numbered frame sequence),
 /// their size, camera and overlays. Plain data: scenarios/ does not depend on the renderer;
-/// apps/totalsim/render_observer.* turns it into render::RenderOptions.
+/// apps/totalsim/render_observer.* turns it into render::RenderOptions. Its YAML keys are listed
+/// once, in schema::VisitRender (scenarios/schema.hpp): a new field here is one line there.
 
 #include <cmath>
 #include <string>

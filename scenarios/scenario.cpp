@@ -4,10 +4,14 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "core/validation.hpp"
 #include "scenarios/feasibility.hpp"
+#include "scenarios/schema.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -229,7 +233,8 @@ void Scenario::Validate() const {
   }
   if (const std::size_t bad = FirstBadCharacter(name); bad != std::string::npos) {
     char byte[8];
-    std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(name[bad])));
+    std::snprintf(byte, sizeof byte, "0x%02x",
+                  static_cast<unsigned>(static_cast<unsigned char>(name[bad])));
     throw ValidationError("name", "name: byte " + std::string(byte) + " at offset " +
                                       std::to_string(bad) +
                                       " is a control character or not valid UTF-8");
@@ -237,11 +242,11 @@ void Scenario::Validate() const {
   RequireInRange("duration_s", duration_s, 0.0, 1e6, /*lo_open=*/true);
   Nested("physics", [&] { physics.Validate(); });
   if (duration_s / physics.step_s > kMaxSteps) {
-    throw ValidationError("duration_s",
-                          "duration_s: " + detail::FormatValue(duration_s) + " is out of range (0, " +
-                              detail::FormatValue(kMaxSteps * physics.step_s) +
-                              "] at physics.step_s " + detail::FormatValue(physics.step_s) +
-                              " (at most " + detail::FormatValue(kMaxSteps) + " steps)");
+    throw ValidationError(
+        "duration_s", "duration_s: " + detail::FormatValue(duration_s) + " is out of range (0, " +
+                          detail::FormatValue(kMaxSteps * physics.step_s) + "] at physics.step_s " +
+                          detail::FormatValue(physics.step_s) + " (at most " +
+                          detail::FormatValue(kMaxSteps) + " steps)");
   }
   Nested("arena", [&] { arena.Validate(); });
   for (std::size_t i = 0; i < arena.obstacles.size(); ++i) {
@@ -316,10 +321,10 @@ void Scenario::Validate() const {
   ValidateSensing(*this);
   Nested("render", [&] { render.Validate(); });
   if (static_cast<double>(render.snapshots_s.size()) > kMaxSnapshots) {
-    throw ValidationError("render.snapshots", "render.snapshots: " +
-                                                  std::to_string(render.snapshots_s.size()) +
-                                                  " given, at most " +
-                                                  detail::FormatValue(kMaxSnapshots) + " are allowed");
+    throw ValidationError("render.snapshots",
+                          "render.snapshots: " + std::to_string(render.snapshots_s.size()) +
+                              " given, at most " + detail::FormatValue(kMaxSnapshots) +
+                              " are allowed");
   }
   RequirePictureCount("render.every_s", render.every_s, duration_s, kMaxSnapshots);
   RequirePictureCount("render.frames.every_s", render.frames_every_s, duration_s, kMaxFrames);
@@ -390,39 +395,45 @@ namespace {
 /// Appends "name=value;" items; doubles in %a (exact, NaN and signed zeros kept apart).
 class FingerprintWriter {
  public:
-  void Add(const char* name, double v) {
+  void Add(const std::string& name, double v) {
     char text[64];
     std::snprintf(text, sizeof text, "%a", v);
     Item(name, text);
   }
-  void Add(const char* name, long long v) { Item(name, std::to_string(v)); }
-  void Add(const char* name, const std::string& v) {
+  void Add(const std::string& name, long long v) { Item(name, std::to_string(v)); }
+  void Add(const std::string& name, const std::string& v) {
     Item(name, std::to_string(v.size()) + ":" + v);
   }
-  void Add(const char* name, const Eigen::Vector2d& v) {
+  void Add(const std::string& name, const Eigen::Vector2d& v) {
     Add(name, v.x());
     Add(name, v.y());
   }
-  void Add(const char* name, const Pose2& v) {
+  void Add(const std::string& name, const Pose2& v) {
     Add(name, v.p);
     Add(name, v.theta);
   }
-  void Add(const char* name, const std::optional<double>& v) {
+  void Add(const std::string& name, const std::optional<double>& v) {
     if (v) {
       Add(name, *v);
     } else {
       Item(name, "absent");
     }
   }
-  void Flag(const char* name, bool v) { Item(name, v ? "1" : "0"); }
+  void Flag(const std::string& name, bool v) { Item(name, v ? "1" : "0"); }
   template <typename E>
-  void Enum(const char* name, E v) {
+  void Enum(const std::string& name, E v) {
     Add(name, static_cast<long long>(v));
   }
+  /// Replaces the text written so far by text and returns the old one (for deferred keys).
+  std::string Swap(std::string text) {
+    std::swap(out_, text);
+    return text;
+  }
+  void Append(const std::string& text) { out_ += text; }
   std::string str() && { return std::move(out_); }
 
  private:
-  void Item(const char* name, const std::string& value) {
+  void Item(const std::string& name, const std::string& value) {
     out_ += name;
     out_ += '=';
     out_ += value;
@@ -431,156 +442,169 @@ class FingerprintWriter {
   std::string out_;
 };
 
+/// Writes the fingerprint from the field lists of schema.hpp: each key under its Key's
+/// fingerprint name (default: the parent's prefix + validated_as or key), in list order but for
+/// the keys that say fingerprint_after.
+class FingerprintVisitor {
+ public:
+  FingerprintVisitor(FingerprintWriter& w, std::string prefix)
+      : w_(w), prefix_(std::move(prefix)) {}
+
+  template <typename T>
+  void Number(const char* key, const T& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Add(name, v); });
+  }
+  template <typename T>
+  void AngleDeg(const char* key, const T& v_rad, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Add(name, v_rad); });
+  }
+  void Integer(const char* key, const int& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Add(name, static_cast<long long>(v)); });
+  }
+  void Integer(const char* key, const std::optional<int>& v, const schema::Key& k) {
+    Emit(key, k,
+         [&](const std::string& name) { w_.Add(name, v ? static_cast<long long>(*v) : -1LL); });
+  }
+  void Uint64(const char* key, const std::uint64_t& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Add(name, std::to_string(v)); });
+  }
+  void String(const char* key, const std::string& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Add(name, v); });
+  }
+  void Bool(const char* key, const bool& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Flag(name, v); });
+  }
+  template <typename T>
+  void Vector(const char* key, const T& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) {
+      for (int i = 0; i < v.size(); ++i) w_.Add(name, v[i]);
+    });
+  }
+  template <typename E, typename W>
+  void Enum(const char* key, const E& v, const W&, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) { w_.Enum(name, v); });
+  }
+  template <typename E, typename W>
+  void Discriminator(const char* key, const E& v, const W& words, const schema::Key& k) {
+    Enum(key, v, words, k);
+  }
+  /// The count, then each point as "waypoint" (the name fingerprints had before the lists).
+  void Points(const char* key, const std::vector<Eigen::Vector2d>& v, const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) {
+      w_.Add(name, static_cast<long long>(v.size()));
+      for (const Eigen::Vector2d& p : v) w_.Add("waypoint", p);
+    });
+  }
+  /// The count, then each polygon's count ("polygon") and vertices ("v").
+  void Polygons(const char* key, const std::vector<std::vector<Eigen::Vector2d>>& v,
+                const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) {
+      w_.Add(name, static_cast<long long>(v.size()));
+      for (const std::vector<Eigen::Vector2d>& polygon : v) {
+        w_.Add("polygon", static_cast<long long>(polygon.size()));
+        for (const Eigen::Vector2d& p : polygon) w_.Add("v", p);
+      }
+    });
+  }
+  /// The count, each time ("t"), then PREFIX + "snapshot_at_end".
+  void Snapshots(const char* key, const std::vector<double>& times_s, const bool& at_end,
+                 const schema::Key& k) {
+    Emit(key, k, [&](const std::string& name) {
+      w_.Add(name, static_cast<long long>(times_s.size()));
+      for (double t : times_s) w_.Add("t", t);
+      w_.Flag(prefix_ + "snapshot_at_end", at_end);
+    });
+  }
+  /// Each flag under its bare word.
+  void Flags(const char* key, const std::vector<schema::Flag<const bool>>& flags,
+             const schema::Key& k) {
+    Emit(key, k, [&](const std::string&) {
+      for (const auto& f : flags) w_.Flag(f.word, *f.flag);
+    });
+  }
+  template <typename Fn>
+  void Map(const char* key, const schema::Key& k, Fn&& fn) {
+    Emit(key, k, [&](const std::string&) {
+      FingerprintVisitor child(w_, prefix_ + key + ".");
+      fn(child);
+      child.Finish();
+    });
+  }
+  /// The count, then each item's keys without a prefix.
+  template <typename T, typename Fn>
+  void ListOfMaps(const char* key, const std::vector<T>& items, const schema::Key& k, Fn&& fn) {
+    Emit(key, k, [&](const std::string& name) {
+      w_.Add(name, static_cast<long long>(items.size()));
+      for (const T& item : items) {
+        FingerprintVisitor child(w_, "");
+        fn(child, item);
+        child.Finish();
+      }
+    });
+  }
+  /// Whether it is engaged, then its keys.
+  template <typename T, typename Fn>
+  void OptionalSection(const char* key, const std::optional<T>& v, const schema::Key& k,
+                       const char*, Fn&& fn) {
+    Emit(key, k, [&](const std::string& name) {
+      w_.Flag(name, v.has_value());
+      if (!v) return;
+      FingerprintVisitor child(w_, prefix_ + key + ".");
+      fn(child, *v);
+      child.Finish();
+    });
+  }
+  template <typename T>
+  void Internal(const char* name, const T& v) {
+    Emit(name, {}, [&](const std::string& full) {
+      if constexpr (std::is_enum_v<T>) {
+        w_.Enum(full, v);
+      } else {
+        w_.Add(full, v);
+      }
+    });
+  }
+
+  /// Every fingerprint_after names a later sibling.
+  void Finish() const {
+    if (!pending_.empty()) {
+      throw std::logic_error("ScenarioFingerprint: fingerprint_after names no later key: " +
+                             pending_.begin()->first);
+    }
+  }
+
+ private:
+  template <typename F>
+  void Emit(const char* key, const schema::Key& k, F&& write) {
+    if (k.fingerprint != nullptr && *k.fingerprint == '\0') return;
+    const std::string name = k.fingerprint != nullptr
+                                 ? std::string(k.fingerprint)
+                                 : prefix_ + (k.validated_as != nullptr ? k.validated_as : key);
+    if (k.fingerprint_after != nullptr) {
+      std::string before = w_.Swap("");
+      write(name);
+      pending_[k.fingerprint_after] += w_.Swap(std::move(before));
+      return;
+    }
+    write(name);
+    if (const auto it = pending_.find(key); it != pending_.end()) {
+      w_.Append(it->second);
+      pending_.erase(it);
+    }
+  }
+
+  FingerprintWriter& w_;
+  std::string prefix_;
+  std::map<std::string, std::string> pending_;
+};
+
 }  // namespace
 
 std::string ScenarioFingerprint(const Scenario& s) {
   FingerprintWriter w;
-  w.Add("name", s.name);
-  w.Add("seed", std::to_string(s.seed));
-  w.Add("duration_s", s.duration_s);
-  w.Add("physics.step_s", s.physics.step_s);
-  w.Add("physics.gravity_m_s2", s.physics.gravity_m_s2);
-  w.Add("physics.solver_iterations", static_cast<long long>(s.physics.solver_iterations));
-  w.Add("arena.size_m", s.arena.size_m);
-  w.Add("arena.wall_height_m", s.arena.wall_height_m);
-  w.Add("arena.wall_thickness_m", s.arena.wall_thickness_m);
-  w.Add("arena.obstacles", static_cast<long long>(s.arena.obstacles.size()));
-  for (const ObstacleConfig& o : s.arena.obstacles) {
-    w.Enum("type", o.type);
-    w.Add("p_W", o.p_W);
-    w.Add("radius_m", o.radius_m);
-    w.Add("size_m", o.size_m);
-    w.Add("height_m", o.height_m);
-    w.Add("yaw_rad", o.yaw_rad);
-  }
-  w.Add("beacons", static_cast<long long>(s.beacons.size()));
-  for (const BeaconConfig& b : s.beacons) {
-    w.Add("id", static_cast<long long>(b.id));
-    w.Add("p_W", b.p_W);
-    w.Add("radius_m", b.radius_m);
-    w.Add("height_m", b.height_m);
-  }
-  const robot::RobotParams& r = s.robot;
-  w.Add("robot.wheel_radius_m", r.wheel_radius_m);
-  w.Add("robot.wheel_base_m", r.wheel_base_m);
-  w.Add("robot.wheel_width_m", r.wheel_width_m);
-  w.Add("robot.mass_kg", r.mass_kg);
-  w.Add("robot.wheel_mass_kg", r.wheel_mass_kg);
-  for (int i = 0; i < 3; ++i) w.Add("robot.chassis_size_m", r.chassis_size_m[i]);
-  w.Add("robot.chassis_clearance_m", r.chassis_clearance_m);
-  w.Add("robot.wheel_friction", r.wheel_friction);
-  w.Add("robot.max_motor_torque_Nm", r.max_motor_torque_Nm);
-  w.Add("robot.max_wheel_speed_rad_s", r.max_wheel_speed_rad_s);
-  w.Add("robot.max_wheel_accel_rad_s2", r.max_wheel_accel_rad_s2);
-  w.Add("robot.encoder_ticks_per_rev", static_cast<long long>(r.encoder_ticks_per_rev));
-  w.Add("robot.encoder_tick_noise_std", r.encoder_tick_noise_std);
-  w.Add("robot.odometry_wheel_variance_m2_per_m", r.odometry_wheel_variance_m2_per_m);
-  w.Add("start_W", s.start_W);
-  const robot::ControllerParams& c = s.controller;
-  w.Add("controller.waypoints", static_cast<long long>(c.waypoints_W.size()));
-  for (const Eigen::Vector2d& p : c.waypoints_W) w.Add("waypoint", p);
-  w.Add("controller.speed_m_s", c.speed_m_s);
-  w.Add("controller.max_turn_rate_rad_s", c.max_turn_rate_rad_s);
-  w.Add("controller.heading_gain", c.heading_gain);
-  w.Add("controller.waypoint_tolerance_m", c.waypoint_tolerance_m);
-  w.Flag("controller.loop", c.loop);
-  w.Add("controller.turn_in_place_threshold_rad", c.turn_in_place_threshold_rad);
-  w.Add("controller.approach_distance_m", c.approach_distance_m);
-  w.Enum("controller.feedback", c.feedback);
-  const ExpectConfig& e = s.expect;
-  w.Add("expect.position_rmse_m", e.position_rmse_m);
-  w.Add("expect.heading_rmse_deg", e.heading_rmse_deg);
-  w.Add("expect.final_waypoint_error_m", e.final_waypoint_error_m);
-  w.Add("expect.final_position_error_m", e.final_position_error_m);
-  w.Add("expect.final_heading_error_deg", e.final_heading_error_deg);
-  w.Add("expect.fix_position_rmse_m", e.fix_position_rmse_m);
-  w.Add("expect.fix_heading_rmse_deg", e.fix_heading_rmse_deg);
-  w.Add("expect.min_fixes_accepted", e.min_fixes_accepted);
-  w.Add("expect.kidnap_recovery_s", e.kidnap_recovery_s);
-  w.Add("output.sample_hz", s.output.sample_hz);
-  w.Flag("sensor", s.sensor.has_value());
-  if (s.sensor) {
-    const sensor::SensorParams& p = *s.sensor;
-    w.Add("sensor.rotation_hz", p.rotation_hz);
-    w.Enum("sensor.direction", p.direction);
-    w.Add("sensor.rays_per_rev", static_cast<long long>(p.rays_per_rev));
-    w.Add("sensor.encoder_ticks_per_rev", static_cast<long long>(p.encoder_ticks_per_rev));
-    w.Add("sensor.angle_noise_std_deg", p.angle_noise_std_deg);
-    w.Add("sensor.max_range_m", p.max_range_m);
-    w.Add("sensor.height_m", p.height_m);
-    w.Add("sensor.x_m", p.x_m);
-    w.Add("sensor.y_m", p.y_m);
-    w.Add("sensor.miss_probability", p.miss_probability);
-    w.Add("sensor.initial_angle_deg", p.initial_angle_deg);
-  }
-  const localization::LocalizerParams& l = s.localization;
-  w.Enum("localization.fusion", l.fusion);
-  w.Add("localization.max_inv_abs_d", l.max_inv_abs_d);
-  w.Add("localization.innovation_gate_chi2", l.innovation_gate_chi2);
-  w.Add("localization.bearing_noise_std", l.bearing_noise_std);
-  w.Add("localization.bearing_reuse_inflation", l.bearing_reuse_inflation);
-  w.Add("localization.fix_position_std_floor", l.fix_position_std_floor);
-  w.Add("localization.fix_heading_std_floor", l.fix_heading_std_floor);
-  w.Add("localization.max_bearing_age_s", l.max_bearing_age_s);
-  w.Flag("localization.rolling_scan_compensation", l.rolling_scan_compensation);
-  w.Enum("localization.triplet_selection", l.triplet_selection);
-  w.Enum("localization.rotation", l.rotation);
-  w.Add("localization.odometry_noise.position_var_per_m", l.odometry_noise.position_var_per_m);
-  w.Add("localization.odometry_noise.position_var_per_rad", l.odometry_noise.position_var_per_rad);
-  w.Add("localization.odometry_noise.heading_var_per_m", l.odometry_noise.heading_var_per_m);
-  w.Add("localization.odometry_noise.heading_var_per_rad", l.odometry_noise.heading_var_per_rad);
-  w.Flag("localization.initial_pose_known", l.initial_pose_known);
-  w.Add("localization.initial_pose_W", l.initial_pose_W);
-  w.Add("localization.initial_position_std", l.initial_position_std);
-  w.Add("localization.initial_heading_std", l.initial_heading_std);
-  w.Add("localization.reinit_after_rejections", static_cast<long long>(l.reinit_after_rejections));
-  w.Add("localization.odometry_buffer_capacity", static_cast<long long>(l.odometry_buffer_capacity));
-  w.Add("localization_bearing_noise_std", s.localization_bearing_noise_std);
-  w.Flag("kidnap", s.kidnap.has_value());
-  if (s.kidnap) {
-    w.Add("kidnap.t_s", s.kidnap->t_s);
-    w.Add("kidnap.to_W", s.kidnap->to_W);
-  }
-  const RenderConfig& g = s.render;
-  w.Add("render.snapshots", static_cast<long long>(g.snapshots_s.size()));
-  for (double t : g.snapshots_s) w.Add("t", t);
-  w.Flag("render.snapshot_at_end", g.snapshot_at_end);
-  w.Add("render.every_s", g.every_s);
-  w.Add("render.frames_every_s", g.frames_every_s);
-  w.Add("render.width", static_cast<long long>(g.width));
-  w.Add("render.height", static_cast<long long>(g.height));
-  w.Enum("render.view", g.view);
-  w.Enum("render.backend", g.backend);
-  const RenderOverlays& o = g.overlays;
-  for (const auto& [name, flag] :
-       {std::pair<const char*, bool>{"grid", o.grid}, {"legend", o.legend},
-        {"beacon_labels", o.beacon_labels}, {"critic_circle", o.critic_circle},
-        {"sensor_ray", o.sensor_ray}, {"rejected_fixes", o.rejected_fixes},
-        {"scale_bar", o.scale_bar}, {"axis_labels", o.axis_labels}}) {
-    w.Flag(name, flag);
-  }
-  const PlaceConfig& pl = s.place;
-  w.Add("place.objective_percentile", pl.objective_percentile);
-  w.Enum("place.uncovered", pl.uncovered);
-  w.Add("place.uncovered_penalty_m", pl.uncovered_penalty_m);
-  w.Add("place.max_uncovered_fraction", pl.max_uncovered_fraction);
-  w.Add("place.heading_weight_m_per_rad", pl.heading_weight_m_per_rad);
-  w.Add("place.min_separation_m", pl.min_separation_m);
-  w.Enum("place.region", pl.region);
-  w.Add("place.circle_x_m", pl.circle_x_m);
-  w.Add("place.circle_y_m", pl.circle_y_m);
-  w.Add("place.circle_radius_m", pl.circle_radius_m);
-  w.Add("place.beacon_count", pl.beacon_count ? static_cast<long long>(*pl.beacon_count) : -1LL);
-  w.Add("place.grid_step_m", pl.grid_step_m);
-  w.Add("place.workspace", static_cast<long long>(pl.workspace.size()));
-  for (const std::vector<Eigen::Vector2d>& polygon : pl.workspace) {
-    w.Add("polygon", static_cast<long long>(polygon.size()));
-    for (const Eigen::Vector2d& v : polygon) w.Add("v", v);
-  }
-  w.Add("place.starts", static_cast<long long>(pl.starts));
-  w.Add("place.local_starts", static_cast<long long>(pl.local_starts));
-  w.Add("place.max_evals", static_cast<long long>(pl.max_evals));
-  w.Add("place.max_time_s", pl.max_time_s);
+  FingerprintVisitor v(w, "");
+  schema::VisitScenario(v, s);
+  v.Finish();
   return std::move(w).str();
 }
 

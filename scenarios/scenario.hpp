@@ -1,8 +1,9 @@
 #pragma once
 /// A scenario: everything one `totalsim run` needs, as plain data. The YAML loader
-/// (scenario_loader.hpp) fills these structs; their field initialisers are the defaults,
-/// documented with units and ranges in scenarios/README.md. Later issues extend it
-/// (sensor:, localization:, render:), never rename a key.
+/// (scenario_loader.hpp) fills these structs through their field lists (schema.hpp); their
+/// field initialisers are the defaults, documented with units and ranges in
+/// scenarios/README.md. Later issues extend it (sensor:, localization:, render:), never rename
+/// a key.
 
 #include <cstddef>
 #include <cstdint>
@@ -166,7 +167,8 @@ struct ScenarioNote {
 std::vector<ScenarioNote> FitToDuration(Scenario& scenario);
 
 /// Every field of the scenario as text, doubles as exact hexadecimal floats: two scenarios
-/// are equal exactly when their fingerprints are (round-trip checks of the loader).
+/// are equal exactly when their fingerprints are (round-trip checks of the loader). Written
+/// from the field lists of schema.hpp.
 std::string ScenarioFingerprint(const Scenario& scenario);
 
 }  // namespace totalsim::scenarios

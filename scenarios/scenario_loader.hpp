@@ -6,7 +6,10 @@
 /// key path, the value and, for ranges, the allowed interval, e.g.
 /// `scenarios/x.yaml:12: robot.wheel_radius_m: -0.05 is out of range (0, 1]`.
 /// Command-line overrides (`--set key.path=value`) are applied to the YAML tree before the
-/// structs are filled, so they go through exactly the same checks.
+/// structs are filled, so they go through exactly the same checks. The keys are those of the
+/// field lists in schema.hpp; the implementation is split into yaml_reader.* (YAML with line
+/// numbers), schema.* (the lists and the reader derived from them), overrides.* and yaml_file.*
+/// (the file and its limits).
 
 #include <cstddef>
 #include <filesystem>

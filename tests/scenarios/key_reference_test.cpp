@@ -3,7 +3,9 @@
 // closed end loads, an open end is refused, a value just beyond either end is refused with a
 // message naming the key and the value as written); enumerations load each listed word and
 // refuse another. Keys whose range is neither are listed below with the reason, so a new row
-// with a range this test cannot read fails it instead of being skipped.
+// with a range this test cannot read fails it instead of being skipped. The tables and the field
+// lists of scenarios/schema.hpp hold the same keys with the same ranges (both directions), so
+// every key of the lists is tried too.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -20,6 +22,7 @@
 
 #include "core/geometry.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "scenarios/schema.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -46,6 +49,7 @@ constexpr double kBaseStep_s = 0.001;
 const std::map<std::string, std::string>& ListedKeys() {
   static const std::map<std::string, std::string> listed = {
       {"name", "a byte length and a character set (HostileScenarioTest covers it)"},
+      {"beacons", "a list length and unique ids (ScenarioLoaderTest, HostileScenarioTest)"},
       {"arena.obstacles", "a list length (at most 10,000; HostileScenarioTest)"},
       {"robot.start.x", "inside the arena with the footprint clear (FeasibilityTest)"},
       {"robot.start.y", "inside the arena with the footprint clear (FeasibilityTest)"},
@@ -53,7 +57,7 @@ const std::map<std::string, std::string>& ListedKeys() {
       {"kidnap.x", "inside the arena with the footprint clear (FeasibilityTest)"},
       {"kidnap.y", "inside the arena with the footprint clear (FeasibilityTest)"},
       {"render.every_s", "0 or an interval whose lower end depends on duration_s (tested below)"},
-      {"render.frames", "a map {every_s: S}, 0 or an interval like render.every_s (below)"},
+      {"render.frames.every_s", "0 or an interval like render.every_s (tested below)"},
       {"render.overlays", "a list of words, any subset (ScenarioLoaderTest)"},
       {"place.workspace", "a list of polygons (PlaceConfigTest)"},
   };
@@ -395,6 +399,33 @@ TEST(KeyReferenceTest, EveryDocumentedRangeIsTheAcceptedRange) {
   }
   EXPECT_GT(intervals, 60);
   EXPECT_GT(enums, 8);
+}
+
+TEST(KeyReferenceTest, TheTablesDocumentExactlyTheFieldLists) {
+  const std::vector<Row> rows = ReadKeyTables();
+  std::map<std::string, const Row*> documented;
+  for (const Row& row : rows) documented[row.key] = &row;
+  const std::vector<schema::KeyInfo> keys = schema::KeyReference();
+  ASSERT_GT(keys.size(), 80u);
+  std::set<std::string> listed;
+  for (const schema::KeyInfo& key : keys) {
+    EXPECT_TRUE(listed.insert(key.path).second) << key.path << " is in the field lists twice";
+    const auto row = documented.find(key.path);
+    if (row == documented.end()) {
+      ADD_FAILURE() << key.path << " (range " << key.range
+                    << ") is in scenarios/schema.hpp but not in the README's key tables";
+      continue;
+    }
+    EXPECT_EQ(row->second->range, WithoutBackticks(key.range))
+        << "README.md:" << row->second->line << ": " << key.path
+        << ": the range differs from scenarios/schema.hpp";
+    EXPECT_EQ(row->second->types, key.types)
+        << "README.md:" << row->second->line << ": " << key.path << ": the obstacle types differ";
+  }
+  for (const Row& row : rows) {
+    EXPECT_TRUE(listed.count(row.key))
+        << "README.md:" << row.line << ": " << row.key << " is not a key of scenarios/schema.hpp";
+  }
 }
 
 TEST(KeyReferenceTest, EveryAndFramesEveryScaleWithTheDuration) {

@@ -1,0 +1,17 @@
+#pragma once
+/// The loader derived from the field lists of schema.hpp (internal to scenarios/): reads a
+/// parsed, overridden YAML tree into a Scenario, checking every map against the keys its list
+/// declares. Errors are ScenarioError located by the Context (file:line: key: message).
+
+#include <yaml-cpp/yaml.h>
+
+#include "scenarios/scenario.hpp"
+#include "scenarios/yaml_reader.hpp"
+
+namespace totalsim::scenarios::schema {
+
+/// Fills s from the root map of a scenario file (its defaults where a key is absent). Does not
+/// validate ranges: Scenario::Validate does.
+void ReadScenario(const yaml_reader::Context& ctx, const YAML::Node& root, Scenario& s);
+
+}  // namespace totalsim::scenarios::schema
