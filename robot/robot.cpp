@@ -21,13 +21,9 @@ const RobotParams& Validated(const RobotParams& params) {
 
 sim::DiffDriveBodyConfig BodyConfig(const RobotParams& p) {
   sim::DiffDriveBodyConfig c;
-  c.wheel_radius_m = p.wheel_radius_m;
-  c.wheel_base_m = p.wheel_base_m;
-  c.wheel_width_m = p.wheel_width_m;
+  static_cast<RobotGeometry&>(c) = p;
   c.chassis_mass_kg = p.mass_kg;
   c.wheel_mass_kg = p.wheel_mass_kg;
-  c.chassis_size_m = p.chassis_size_m;
-  c.chassis_clearance_m = p.chassis_clearance_m;
   c.wheel_friction = p.wheel_friction;
   c.max_motor_torque_Nm = p.max_motor_torque_Nm;
   return c;

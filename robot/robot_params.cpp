@@ -7,16 +7,9 @@
 namespace totalsim::robot {
 
 void RobotParams::Validate() const {
-  RequireInRange("wheel_radius_m", wheel_radius_m, 0.0, 1.0, /*lo_open=*/true);
-  RequireInRange("wheel_base_m", wheel_base_m, 0.0, 5.0, /*lo_open=*/true);
-  RequireInRange("wheel_width_m", wheel_width_m, 0.0, 0.5, /*lo_open=*/true);
+  RobotGeometry::Validate();
   RequireInRange("mass_kg", mass_kg, 0.0, 1000.0, /*lo_open=*/true);
   RequireInRange("wheel_mass_kg", wheel_mass_kg, 0.0, 100.0, /*lo_open=*/true);
-  for (int i = 0; i < 3; ++i) {
-    RequireInRange("chassis_size_m[" + std::to_string(i) + "]", chassis_size_m[i], 0.0, 10.0,
-                   /*lo_open=*/true);
-  }
-  RequireInRange("chassis_clearance_m", chassis_clearance_m, 0.0, 1.0);
   RequireInRange("wheel_friction", wheel_friction, 0.0, 10.0);
   RequireInRange("max_motor_torque_Nm", max_motor_torque_Nm, 0.0, 1000.0, /*lo_open=*/true);
   RequireInRange("max_wheel_speed_rad_s", max_wheel_speed_rad_s, 0.0, 1000.0, /*lo_open=*/true);

@@ -7,17 +7,16 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/robot_geometry.hpp"
 
 namespace totalsim::robot {
 
-struct RobotParams {
-  double wheel_radius_m = 0.05;        ///< (m); (0, 1]
-  double wheel_base_m = 0.30;          ///< distance between the wheel contact points (m); (0, 5]
-  double wheel_width_m = 0.02;         ///< (m); (0, 0.5]
+/// The robot's shape (core/robot_geometry.hpp: wheel radius, wheel base, wheel width, chassis
+/// size and clearance, with their defaults and ranges) and everything else about its body,
+/// motors and encoders.
+struct RobotParams : RobotGeometry {
   double mass_kg = 4.0;                ///< chassis mass (kg); (0, 1000]
   double wheel_mass_kg = 0.2;          ///< each wheel (kg); (0, 100]
-  Eigen::Vector3d chassis_size_m{0.30, 0.24, 0.08};  ///< box length, width, height (m); each in (0, 10]
-  double chassis_clearance_m = 0.02;   ///< chassis bottom above ground (m); [0, 1]
   double wheel_friction = 1.0;         ///< Coulomb coefficient, wheels (0.2 slips: 8.5 m of 10 m driven); [0, 10]
   double max_motor_torque_Nm = 2.0;    ///< per wheel motor (N m); (0, 1000]
   double max_wheel_speed_rad_s = 20.0; ///< commanded wheel speed limit (rad/s); (0, 1000]

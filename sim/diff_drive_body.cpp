@@ -35,16 +35,9 @@ std::unique_ptr<btRigidBody> MakeBody(btScalar mass, btCollisionShape* shape,
 DiffDriveBody::Impl::Impl(btDiscreteDynamicsWorld* world_in, const DiffDriveBodyConfig& config_in,
                           const Pose2& X_WB)
     : world(world_in), config(config_in) {
-  RequireInRange("wheel_radius_m", config.wheel_radius_m, 0.0, 1.0, true);
-  RequireInRange("wheel_base_m", config.wheel_base_m, 0.0, 5.0, true);
-  RequireInRange("wheel_width_m", config.wheel_width_m, 0.0, 0.5, true);
+  config.RobotGeometry::Validate();
   RequireInRange("chassis_mass_kg", config.chassis_mass_kg, 0.0, 1000.0, true);
   RequireInRange("wheel_mass_kg", config.wheel_mass_kg, 0.0, 100.0, true);
-  for (int i = 0; i < 3; ++i) {
-    RequireInRange("chassis_size_m[" + std::to_string(i) + "]", config.chassis_size_m[i], 0.0, 10.0,
-                   true);
-  }
-  RequireInRange("chassis_clearance_m", config.chassis_clearance_m, 0.0, 1.0);
   RequireInRange("wheel_friction", config.wheel_friction, 0.0, 10.0);
   RequireInRange("max_motor_torque_Nm", config.max_motor_torque_Nm, 0.0, 1000.0, true);
   RequireFinite("X_WB.p[0]", X_WB.p.x());

@@ -15,18 +15,15 @@
 #include <memory>
 
 #include "core/geometry.hpp"
+#include "core/robot_geometry.hpp"
 
 namespace totalsim::sim {
 
-/// Geometry, mass and motor limits of the body (SI units). robot::RobotParams maps onto it.
-struct DiffDriveBodyConfig {
-  double wheel_radius_m = 0.05;  ///< (m); > 0
-  double wheel_base_m = 0.30;    ///< distance between wheel contact points (m); > 0
-  double wheel_width_m = 0.02;   ///< (m); > 0
+/// Geometry (core/robot_geometry.hpp), mass and motor limits of the body (SI units).
+/// robot::RobotParams maps onto it.
+struct DiffDriveBodyConfig : RobotGeometry {
   double chassis_mass_kg = 4.0;  ///< chassis + caster (kg); > 0
   double wheel_mass_kg = 0.2;    ///< each wheel (kg); > 0
-  Eigen::Vector3d chassis_size_m{0.30, 0.24, 0.08};  ///< box length, width, height (m); > 0
-  double chassis_clearance_m = 0.02;                 ///< chassis bottom above ground (m); >= 0
   double wheel_friction = 1.0;                       ///< Coulomb coefficient of the wheels; >= 0
   double max_motor_torque_Nm = 2.0;                  ///< per wheel (N m); > 0
 };
