@@ -193,14 +193,28 @@ Layout ComputeLayout(const RenderOptions& options) {
   Layout layout;
   const double w = options.width;
   const double h = options.height;
-  layout.ui_px = options.text_scale * h / kReferenceHeightPx;
-  if (options.side_panel) {
-    // Whole pixels: the plot area is resolved from the multisampled buffer as a rectangle.
+  // The layout unit follows the height up to 3:2 pictures; wider ones may not grow text with
+  // the width beyond 1.5 times the height, taller ones not beyond 1.8 times the width (else
+  // text would not fit across). Continuous at the switches.
+  double reference = h;
+  if (w > 1.5 * h) reference = std::min(w / 1.5, 1.5 * h);
+  if (w < h) reference = std::min(h, 1.8 * w);
+  layout.ui_px = options.text_scale * reference / kReferenceHeightPx;
+  if (!options.side_panel) {
+    layout.plot = {0.0, 0.0, w, h};
+  } else if (w >= h) {
+    // Beside the plot. Whole pixels: the plot area is resolved from the multisampled buffer
+    // as a rectangle.
     const double panel_w = std::round(std::clamp(250.0 * layout.ui_px, 0.2 * w, 0.4 * w));
     layout.panel = {w - panel_w, 0.0, panel_w, h};
     layout.plot = {0.0, 0.0, w - panel_w, h};
   } else {
-    layout.plot = {0.0, 0.0, w, h};
+    // Below the plot, for tall pictures: the full width, in two columns.
+    // At least what a roughly square plot leaves over, at most 65 % of the height.
+    const double panel_h = std::round(std::min(
+        0.65 * h, std::max(std::clamp(250.0 * layout.ui_px, 0.2 * h, 0.4 * h), h - 1.15 * w)));
+    layout.panel = {0.0, h - panel_h, w, panel_h};
+    layout.plot = {0.0, 0.0, w, h - panel_h};
   }
   return layout;
 }

@@ -4,12 +4,15 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
 
+#include "core/parallel_for.hpp"
 #include "core/validation.hpp"
 
 namespace totalsim::render {
@@ -27,34 +30,149 @@ void OnPngError(png_structp png, png_const_charp message) {
 
 void OnPngWarning(png_structp, png_const_charp) {}
 
-// The libpng calls live in these two functions with trivially destructible locals only, so
-// that the longjmp of libpng's error path skips no C++ destructor.
-bool WriteRows(std::FILE* file, const std::uint8_t* const* rows, int width, int height, bool rgb,
-               int level, PngMessage* message) {
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, message, OnPngError, OnPngWarning);
-  if (png == nullptr) return false;
-  png_infop info = png_create_info_struct(png);
-  if (info == nullptr || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return false;
-  }
-  png_init_io(png, file);
-  png_set_compression_level(png, level);
-  // Rendered pictures are large flat areas: the Sub filter and run-length-friendly zlib
-  // settings are several times faster than libpng's adaptive filtering at a similar size.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_compression_strategy(png, Z_RLE);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
-               rgb ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-  png_write_info(png, info);
-  if (rgb) png_set_filler(png, 0, PNG_FILLER_AFTER);  // strip the alpha byte of RGBA rows
-  png_write_image(png, const_cast<png_bytepp>(rows));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return true;
+// ---- the writer: PNG by hand, the pixel data deflated in parallel strips ----
+//
+// The filtered scanlines are cut into strips of a fixed number of rows (never dependent on the
+// thread count, so the bytes are the same on any machine); each strip is deflated on its own
+// as raw deflate data ending on a byte boundary (Z_SYNC_FLUSH: an empty stored block, not
+// final) and the last one with Z_FINISH. Concatenated they form one valid deflate stream
+// (as pigz does); the zlib wrapper's Adler-32 is combined from the strips' checksums.
+
+constexpr int kStripRows = 64;
+
+void PutU32(std::vector<std::uint8_t>* out, std::uint32_t v) {
+  out->push_back(static_cast<std::uint8_t>(v >> 24));
+  out->push_back(static_cast<std::uint8_t>(v >> 16));
+  out->push_back(static_cast<std::uint8_t>(v >> 8));
+  out->push_back(static_cast<std::uint8_t>(v));
 }
+
+void PutChunk(std::vector<std::uint8_t>* out, const char type[4], const std::uint8_t* data,
+              std::size_t size) {
+  PutU32(out, static_cast<std::uint32_t>(size));
+  const std::size_t start = out->size();
+  out->insert(out->end(), type, type + 4);
+  if (size > 0) out->insert(out->end(), data, data + size);
+  const uLong crc =
+      crc32(0L, out->data() + start, static_cast<uInt>(out->size() - start));
+  PutU32(out, static_cast<std::uint32_t>(crc));
+}
+
+struct Strip {
+  std::vector<std::uint8_t> raw;         // filter byte + filtered row, for each row
+  std::vector<std::uint8_t> compressed;  // raw deflate data
+  uLong adler = 1;
+  bool ok = false;
+};
+
+/// One row of RGBA pixels, Sub-filtered, as kBpp bytes per pixel (3: alpha dropped).
+template <int kBpp>
+void SubFilterRow(const std::uint8_t* src, int width, std::uint8_t* out) {
+  std::uint8_t prev[kBpp] = {};
+  for (int x = 0; x < width; ++x, src += 4, out += kBpp) {
+    for (int c = 0; c < kBpp; ++c) {
+      out[c] = static_cast<std::uint8_t>(src[c] - prev[c]);
+      prev[c] = src[c];
+    }
+  }
+}
+
+/// Filters rows [y0, y1) with the Sub filter (each byte minus the one a pixel to its left;
+/// rendered pictures are mostly flat, so this is mostly zeros) and deflates them.
+void EncodeStrip(const Image& image, bool rgb, int level, int y0, int y1, bool last,
+                 Strip* strip) {
+  const int bpp = rgb ? 3 : 4;
+  const std::size_t row_bytes = static_cast<std::size_t>(image.width) * bpp;
+  strip->raw.resize(static_cast<std::size_t>(y1 - y0) * (row_bytes + 1));
+  std::uint8_t* out = strip->raw.data();
+  for (int y = y0; y < y1; ++y) {
+    const std::uint8_t* src = image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4;
+    *out++ = 1;  // Sub
+    if (rgb) {
+      SubFilterRow<3>(src, image.width, out);
+    } else {
+      SubFilterRow<4>(src, image.width, out);
+    }
+    out += row_bytes;
+  }
+  strip->adler = adler32(1L, strip->raw.data(), static_cast<uInt>(strip->raw.size()));
+  z_stream z{};
+  // Raw deflate (negative window bits); Z_RLE: runs of zeros are what the Sub filter leaves.
+  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return;
+  strip->compressed.resize(deflateBound(&z, static_cast<uLong>(strip->raw.size())) + 16);
+  z.next_in = strip->raw.data();
+  z.avail_in = static_cast<uInt>(strip->raw.size());
+  z.next_out = strip->compressed.data();
+  z.avail_out = static_cast<uInt>(strip->compressed.size());
+  const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+  const bool done = last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0;
+  strip->compressed.resize(strip->compressed.size() - z.avail_out);
+  deflateEnd(&z);
+  strip->ok = done;
+  strip->raw.clear();
+  strip->raw.shrink_to_fit();
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> EncodePng(const Image& image, const PngOptions& options) {
+  if (options.compression_level < 0 || options.compression_level > 9) {
+    throw ValidationError("compression_level",
+                          "compression_level: " + std::to_string(options.compression_level) +
+                              " is out of range [0, 9]");
+  }
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4) {
+    throw std::runtime_error("EncodePng: image is empty or its buffer size (" +
+                             std::to_string(image.rgba.size()) + ") does not match " +
+                             std::to_string(image.width) + "x" + std::to_string(image.height));
+  }
+  bool rgb = options.drop_alpha_if_opaque;
+  for (std::size_t i = 3; rgb && i < image.rgba.size(); i += 4) rgb = image.rgba[i] == 255;
+  const int n_strips = (image.height + kStripRows - 1) / kStripRows;
+  std::vector<Strip> strips(static_cast<std::size_t>(n_strips));
+  ParallelForOptions parallel;
+  parallel.threads = options.threads;
+  ParallelFor(strips.size(), [&](std::size_t i, unsigned) {
+    const int y0 = static_cast<int>(i) * kStripRows;
+    const int y1 = std::min(image.height, y0 + kStripRows);
+    EncodeStrip(image, rgb, options.compression_level, y0, y1, i + 1 == strips.size(),
+                &strips[i]);
+  }, parallel);
+
+  std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  std::vector<std::uint8_t> ihdr;
+  PutU32(&ihdr, static_cast<std::uint32_t>(image.width));
+  PutU32(&ihdr, static_cast<std::uint32_t>(image.height));
+  ihdr.insert(ihdr.end(), {8, static_cast<std::uint8_t>(rgb ? 2 : 6), 0, 0, 0});
+  PutChunk(&png, "IHDR", ihdr.data(), ihdr.size());
+  // The zlib stream: header (deflate, 32 KiB window, check bits), strips, Adler-32.
+  std::vector<std::uint8_t> idat = {0x78, 0x01};
+  uLong adler = 1;
+  std::size_t total = 0;
+  for (const Strip& s : strips) total += s.compressed.size();
+  idat.reserve(total + 6);
+  for (std::size_t i = 0; i < strips.size(); ++i) {
+    const Strip& s = strips[i];
+    if (!s.ok) throw std::runtime_error("EncodePng: zlib failed on rows of strip " + std::to_string(i));
+    idat.insert(idat.end(), s.compressed.begin(), s.compressed.end());
+    const int y0 = static_cast<int>(i) * kStripRows;
+    const int rows = std::min(image.height, y0 + kStripRows) - y0;
+    const auto len = static_cast<z_off_t>(rows) *
+                     (static_cast<z_off_t>(image.width) * (rgb ? 3 : 4) + 1);
+    adler = adler32_combine(adler, s.adler, len);
+  }
+  PutU32(&idat, static_cast<std::uint32_t>(adler));
+  // IDAT chunks of at most 1 MiB each (any split is valid; this one is fixed).
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  for (std::size_t off = 0; off < idat.size(); off += kChunk) {
+    PutChunk(&png, "IDAT", idat.data() + off, std::min(kChunk, idat.size() - off));
+  }
+  PutChunk(&png, "IEND", nullptr, 0);
+  return png;
+}
+
+namespace {
 
 struct ReadResult {
   png_uint_32 width = 0;
@@ -101,23 +219,13 @@ bool ReadRows(std::FILE* file, std::vector<std::uint8_t>* pixels, ReadResult* re
 }  // namespace
 
 void WritePng(const std::string& path, const Image& image, const PngOptions& options) {
-  if (options.compression_level < 0 || options.compression_level > 9) {
-    throw ValidationError("compression_level",
-                          "compression_level: " + std::to_string(options.compression_level) +
-                              " is out of range [0, 9]");
-  }
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4) {
-    throw std::runtime_error("WritePng: " + path + ": image is empty or its buffer size (" +
-                             std::to_string(image.rgba.size()) + ") does not match " +
-                             std::to_string(image.width) + "x" + std::to_string(image.height));
-  }
-  bool opaque = options.drop_alpha_if_opaque;
-  for (std::size_t i = 3; opaque && i < image.rgba.size(); i += 4) opaque = image.rgba[i] == 255;
-  std::vector<const std::uint8_t*> rows(static_cast<std::size_t>(image.height));
-  for (int y = 0; y < image.height; ++y) {
-    rows[static_cast<std::size_t>(y)] =
-        image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4;
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = EncodePng(image, options);
+  } catch (const ValidationError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("WritePng: " + path + ": " + e.what());
   }
   const std::string temp = path + ".tmp-" + std::to_string(::getpid());
   std::FILE* file = std::fopen(temp.c_str(), "wb");
@@ -125,15 +233,13 @@ void WritePng(const std::string& path, const Image& image, const PngOptions& opt
     throw std::runtime_error("WritePng: cannot open " + temp +
                              " for writing: " + std::strerror(errno));
   }
-  PngMessage message;
-  const bool ok = WriteRows(file, rows.data(), image.width, image.height, opaque,
-                            options.compression_level, &message);
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  const int write_errno = errno;
   const bool closed = std::fclose(file) == 0;
-  if (!ok || !closed) {
+  if (!written || !closed) {
+    const std::string reason = std::strerror(written ? errno : write_errno);
     std::remove(temp.c_str());
-    throw std::runtime_error(
-        "WritePng: writing " + temp + " failed: " +
-        (ok ? std::string("fclose: ") + std::strerror(errno) : std::string(message.text)));
+    throw std::runtime_error("WritePng: writing " + temp + " failed: " + reason);
   }
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/camera.hpp"
 #include "render/image.hpp"
@@ -36,6 +37,19 @@ struct AntiAliasing {
   int msaa_samples = 0;   ///< 0: none
   int supersampling = 1;  ///< render scale before the box-filtered downsample
   bool analytic = false;  ///< one-pixel alpha fringes on flat outlines (top view)
+};
+
+/// A piece of text the last frame drew, and where (output pixels): for tests and for callers
+/// that place things of their own around the picture.
+struct LabelBox {
+  enum class Kind {
+    kAxis,    ///< a metre number along an arena edge
+    kBeacon,  ///< a beacon id on its plate (rect is the plate)
+    kPanel,   ///< panel text: title, time, text lines, legend entries, scale (as drawn)
+  };
+  Kind kind = Kind::kPanel;
+  std::string text;  ///< UTF-8, as drawn (an elided text ends with U+2026)
+  PixelRect rect;
 };
 
 /// Owns a GL context, the shaders, the glyph atlas and the framebuffers; reusable for any
@@ -72,6 +86,8 @@ class Renderer {
   /// cannot do the requested number of samples; the top view uses analytic edges instead of
   /// MSAA unless RenderOptions::analytic_antialiasing is off).
   AntiAliasing last_antialiasing() const;
+  /// The text of the last frame: axis numbers, beacon labels and panel text with their boxes.
+  const std::vector<LabelBox>& last_labels() const;
 
  private:
   struct Impl;

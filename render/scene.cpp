@@ -75,6 +75,15 @@ void FrameState::Validate() const {
   RequireFinite2("X_WB.p", X_WB.p);
   RequireFinite("X_WB.theta", X_WB.theta);
   RequireFinitePath("truth_W", truth_W);
+  for (std::size_t k = 0; k < truth_breaks.size(); ++k) {
+    const std::size_t i = truth_breaks[k];
+    if (i == 0 || i >= truth_W.size()) {
+      throw ValidationError("truth_breaks[" + std::to_string(k) + "]",
+                            "truth_breaks[" + std::to_string(k) + "]: " + std::to_string(i) +
+                                " is out of range [1, " + std::to_string(truth_W.size()) +
+                                ") (an index into truth_W)");
+    }
+  }
   RequireFinitePath("estimate_W", estimate_W);
   RequireFinitePath("odometry_W", odometry_W);
   RequireFinitePath("rejected_W", rejected_W);

@@ -6,6 +6,7 @@
 /// the field, the value and the allowed range.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,10 +38,11 @@ struct SceneDescription {
   void Validate() const;
 };
 
-/// The sensor ray to draw: from the turret centre along the turret angle.
+/// The sensor ray to draw: from the turret centre along the turret angle, up to the first
+/// thing it hits. The renderer draws exactly length_m (clipped to the arena) and marks the end.
 struct SensorRay {
   double theta_BS_rad = 0.0;  ///< turret angle relative to the robot heading (rad); finite
-  double length_m = 1.0;      ///< (m); [0, 1000]
+  double length_m = 1.0;      ///< distance from the turret centre to the first hit (m); [0, 1000]
 };
 
 /// Everything that changes from frame to frame.
@@ -48,6 +50,7 @@ struct FrameState {
   double time_s = 0.0;                      ///< simulated time shown in the panel (s); finite
   Pose2 X_WB;                               ///< robot base pose in W
   std::vector<Eigen::Vector2d> truth_W;     ///< true path so far (m)
+  std::vector<std::size_t> truth_breaks;  ///< indices i where truth_W[i-1] -> truth_W[i] is a teleport: not joined
   std::vector<Eigen::Vector2d> estimate_W;  ///< positioning estimates (m)
   std::vector<Eigen::Vector2d> odometry_W;  ///< dead-reckoning path (m)
   std::optional<SensorRay> sensor_ray;      ///< drawn if set and the overlay is on
@@ -72,8 +75,9 @@ struct Overlays {
   bool critic_circle = true;   ///< circle through the first three beacons (ToTal's singularity)
   bool sensor_ray = true;      ///< FrameState::sensor_ray
   bool rejected_fixes = true;  ///< FrameState::rejected_W
-  bool scale_bar = true;       ///< top view only
-  bool axis_labels = true;     ///< metre labels on the major grid lines, top view only
+  bool scale_bar = true;       ///< in the panel; in perspective it holds at the arena centre
+  bool axis_labels = true;     ///< metre numbers along the arena edges (perspective: the
+                               ///< two nearer edges)
 };
 
 /// How to draw a frame.
@@ -82,7 +86,8 @@ struct RenderOptions {
   int height = 960;  ///< output height (px); [16, 8192]
   View view = View::kTop;
   Overlays overlays;
-  bool side_panel = true;  ///< title, time, text lines and legend in a panel on the right
+  bool side_panel = true;  ///< title, time, text lines and legend in a panel: beside the
+                           ///< plot when width >= height, below it for taller pictures
   bool analytic_antialiasing = true;  ///< top view: anti-alias flat outlines with one-pixel
                                       ///< alpha fringes instead of MSAA (about 10x cheaper on
                                       ///< llvmpipe); the perspective view always uses MSAA

@@ -1,6 +1,8 @@
-# Milliseconds per 1280x960 snapshot (render + PNG); goal <= 60 ms.
+# A 1280x960 snapshot (render + PNG) against libpng alone at its default settings on the same
+# image (the anchor, same run; goal: ratio <= 1), and the first snapshot of a run (goal <= 3x).
 add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE totalsim_render benchmark::benchmark totalsim_warnings)
+target_link_libraries(render_bench PRIVATE totalsim_render PNG::PNG benchmark::benchmark
+                                           totalsim_warnings)
 
 # Writes docs/images/example_top.png and example_perspective.png (the README pictures):
 #   build/release/bench/render/render_examples [OUT_DIR]

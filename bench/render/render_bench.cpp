@@ -5,13 +5,24 @@
 //   build/release/bench/render/render_bench --benchmark_filter=BM_SnapshotToPng
 //       --benchmark_repetitions=10 --benchmark_enable_random_interleaving=true
 //       --benchmark_report_aggregates_only=true
+// The goals, each a ratio of the medians of one run (divide the two lines of the output):
+//   BM_SnapshotToPng/0/1 (top view, render + PNG)  <=  BM_LibpngDefault (the anchor: libpng
+//     alone writing the same 1280x960 image with its default settings, RGB);
+//   BM_FirstSnapshot (new Renderer: context, shaders, glyphs, then render + PNG)  <=  3 x
+//     BM_SnapshotToPng/0/1.
+//   build/release/bench/render/render_bench
+//       --benchmark_filter='BM_LibpngDefault|BM_SnapshotToPng/0/1|BM_FirstSnapshot'
+//       --benchmark_repetitions=10 --benchmark_enable_random_interleaving=true
+//       --benchmark_report_aggregates_only=true
 // "Time" is wall-clock; "CPU" is the CPU time of the whole process (llvmpipe's rasterizer
 // threads included), which does not depend on what else the machine is running.
 #include <benchmark/benchmark.h>
+#include <png.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "render/example_scene.hpp"
 #include "render/renderer.hpp"
@@ -115,6 +126,63 @@ BENCHMARK(BM_WritePng)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+
+/// The anchor: libpng alone, all its defaults (compression level, adaptive filters, window),
+/// writing the top-view snapshot as 8-bit RGB (the image is opaque: the smaller of the two
+/// encodings libpng could be asked for) to a file.
+void BM_LibpngDefault(benchmark::State& state) {
+  render::Renderer renderer;
+  const render::Image image = renderer.Render(render::SquareLoopScene(), render::SquareLoopFrame(),
+                                              Options(render::View::kTop));
+  std::vector<png_byte> rgb(static_cast<std::size_t>(image.width) * image.height * 3);
+  for (std::size_t i = 0, j = 0; i < image.rgba.size(); i += 4, j += 3) {
+    rgb[j] = image.rgba[i];
+    rgb[j + 1] = image.rgba[i + 1];
+    rgb[j + 2] = image.rgba[i + 2];
+  }
+  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
+  for (int y = 0; y < image.height; ++y) {
+    rows[static_cast<std::size_t>(y)] = rgb.data() + static_cast<std::size_t>(y) * image.width * 3;
+  }
+  const std::string path = TempPng();
+  for (auto _ : state) {
+    std::FILE* file = std::fopen(path.c_str(), "wb");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    if (file == nullptr || png == nullptr || info == nullptr || setjmp(png_jmpbuf(png))) {
+      state.SkipWithError("libpng failed");
+      break;
+    }
+    png_init_io(png, file);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    png_write_image(png, rows.data());
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(file);
+  }
+  std::remove(path.c_str());
+}
+BENCHMARK(BM_LibpngDefault)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+/// The first snapshot of a run: a new Renderer (context, shaders, glyph atlas), one frame,
+/// the PNG.
+void BM_FirstSnapshot(benchmark::State& state) {
+  const auto scene = render::SquareLoopScene();
+  const auto frame = render::SquareLoopFrame();
+  const auto options = Options(render::View::kTop);
+  const std::string path = TempPng();
+  for (auto _ : state) {
+    render::Renderer renderer;
+    render::Image image;
+    renderer.Render(scene, frame, options, &image);
+    render::WritePng(path, image);
+  }
+  std::remove(path.c_str());
+}
+BENCHMARK(BM_FirstSnapshot)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_CreateRenderer(benchmark::State& state) {
   for (auto _ : state) {

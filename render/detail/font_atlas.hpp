@@ -79,5 +79,8 @@ class FontAtlas {
 
 /// Decodes UTF-8; invalid bytes become U+FFFD.
 std::u32string DecodeUtf8(const std::string& text);
+/// Encodes code points as UTF-8 (the inverse of DecodeUtf8 for valid text); code points
+/// above U+10FFFF or in the surrogate range become U+FFFD.
+std::string EncodeUtf8(const std::u32string& text);
 
 }  // namespace totalsim::render::detail

@@ -120,5 +120,35 @@ TEST_F(PngIoTest, BadInputsThrow) {
   EXPECT_THROW(ReadPng(Path("missing.png")), std::runtime_error);
 }
 
+TEST_F(PngIoTest, EncodingIsTheSameForAnyThreadCountAndReadsBack) {
+  // Tall enough for several strips of 64 rows and a short last one.
+  for (bool opaque : {true, false}) {
+    const Image image = Pattern(97, 301, opaque);
+    PngOptions one;
+    one.threads = 1;
+    const std::vector<std::uint8_t> ref = EncodePng(image, one);
+    for (int threads : {2, 3, 8}) {
+      PngOptions o;
+      o.threads = threads;
+      EXPECT_EQ(EncodePng(image, o), ref) << threads << " threads";
+    }
+    const std::string path = Path(opaque ? "rgb.png" : "rgba.png");
+    WritePng(path, image, one);
+    const Image back = ReadPng(path);
+    ASSERT_EQ(back.width, image.width);
+    ASSERT_EQ(back.height, image.height);
+    EXPECT_EQ(back.rgba, image.rgba);
+  }
+}
+
+TEST_F(PngIoTest, EveryCompressionLevelGivesAValidFile) {
+  const Image image = Pattern(130, 70, true);
+  for (int level = 0; level <= 9; ++level) {
+    const std::string path = Path("level" + std::to_string(level) + ".png");
+    WritePng(path, image, {.compression_level = level});
+    EXPECT_EQ(ReadPng(path).rgba, image.rgba) << "level " << level;
+  }
+}
+
 }  // namespace
 }  // namespace totalsim::render

@@ -1,0 +1,264 @@
+// The world layers of a frame (Renderer::Impl): floor, grid, walls, obstacles, the three
+// paths, the critic circle, the robot and the sensor beam; top view and perspective.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "render/detail/plot_geometry.hpp"
+#include "render/detail/renderer_impl.hpp"
+#include "render/style.hpp"
+
+namespace totalsim::render {
+
+using detail::BeaconLabel;
+using detail::Circumcircle;
+using detail::ClipToBox;
+using detail::FormatNumber;
+using detail::InsideRuns;
+using detail::NiceLength;
+using detail::SplitAt;
+using detail::ToWorld;
+
+void Renderer::Impl::AddFloor(const SceneDescription& scene, const RenderOptions& options, bool top) {
+  const Eigen::Vector2d size = scene.arena.size_m;
+  const double t = scene.arena.wall_thickness_m;
+  if (!top) {
+    constexpr double kApron = 0.3;  // m of floor shown around the walls
+    ground.FlatRect({0, 0}, size + Eigen::Vector2d::Constant(2 * (t + kApron)), 0, 0,
+                    Style::kApron);
+  }
+  ground.FlatRect({0, 0}, size, 0, 0, Style::kGround);
+  if (!options.overlays.grid) return;
+  const double minor_px = 0.1 * output_ppm;
+  const bool minor = minor_px >= 5.0;
+  // From above, widths are whole target pixels and lines sit on the pixel grid: crisp lines
+  // (and smaller PNGs) instead of two half-covered pixel columns.
+  const double px_m = 1.0 / (output_ppm * ss);  // metres per target pixel
+  const double w_minor =
+      top ? std::max(1.0, std::round(U(kGridMinorWidth) * ss)) * px_m : M(kGridMinorWidth);
+  const double w_major =
+      top ? std::max(1.0, std::round(U(kGridMajorWidth) * ss)) * px_m : M(kGridMajorWidth);
+  // Integer tenths of a metre keep the lines exactly on the metric grid.
+  for (int axis = 0; axis < 2; ++axis) {
+    const double half = size[axis] / 2.0;
+    const double other = size[1 - axis] / 2.0;
+    const int k0 = static_cast<int>(std::ceil(-half * 10.0 - 1e-9));
+    const int k1 = static_cast<int>(std::floor(half * 10.0 + 1e-9));
+    for (int pass = 0; pass < 2; ++pass) {  // minor lines first, majors over them
+      for (int k = k0; k <= k1; ++k) {
+        const bool major = k % 10 == 0;
+        if (major != (pass == 1) || (!major && !minor)) continue;
+        const double width = major ? w_major : w_minor;
+        const double v = top ? SnapToPixels(k / 10.0, axis, width) : k / 10.0;
+        Eigen::Vector2d a;
+        Eigen::Vector2d b;
+        a[axis] = v;
+        b[axis] = v;
+        a[1 - axis] = -other;
+        b[1 - axis] = other;
+        // Grid lines from above cover whole pixels: no fringe, which would blur them.
+        const double fringe = ground.fringe();
+        if (top) ground.SetFringe(0.0);
+        ground.FlatSegment(a, b, width, 0, major ? Style::kGridMajor : Style::kGridMinor);
+        ground.SetFringe(fringe);
+      }
+    }
+  }
+}
+
+/// Moves a top-view line at world coordinate v (along axis 0 = x, 1 = y) so that a line of
+/// this width (m) covers whole target pixels.
+double Renderer::Impl::SnapToPixels(double v, int axis, double width) const {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  p[axis] = v;
+  const double px = camera.ProjectToPixel(p)[axis] * ss;
+  const double w_px = std::round(width * output_ppm * ss);
+  const double odd = std::fmod(w_px, 2.0) == 1.0 ? 0.5 : 0.0;
+  const double snapped = std::round(px - odd) + odd;
+  const double sign = axis == 0 ? 1.0 : -1.0;  // image y grows downwards
+  return v + sign * (snapped - px) / (output_ppm * ss);
+}
+
+/// The four walls as (centre, size) footprints.
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> Renderer::Impl::Walls(
+    const SceneDescription& scene) {
+  const Eigen::Vector2d s = scene.arena.size_m;
+  const double t = scene.arena.wall_thickness_m;
+  return {{{0, (s.y() + t) / 2}, {s.x() + 2 * t, t}},
+          {{0, -(s.y() + t) / 2}, {s.x() + 2 * t, t}},
+          {{(s.x() + t) / 2, 0}, {t, s.y()}},
+          {{-(s.x() + t) / 2, 0}, {t, s.y()}}};
+}
+
+/// Critic circle and the three paths. Widths are in pixels from above; in perspective they
+/// are the widths at the middle of the arena.
+void Renderer::Impl::AddPaths(const SceneDescription& scene, const FrameState& frame,
+              const RenderOptions& options) {
+  if (options.overlays.critic_circle && scene.beacons.size() >= 3) {
+    Eigen::Vector2d c;
+    double r = 0.0;
+    if (Circumcircle(scene.beacons[0].p_W, scene.beacons[1].p_W, scene.beacons[2].p_W, &c, &r)) {
+      std::vector<Eigen::Vector2d> circle;
+      const int n = std::clamp(static_cast<int>(r * output_ppm), 64, 720);
+      for (int i = 0; i < n; ++i) {
+        const double a = kTwoPi * i / n;
+        circle.push_back(c + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+      // Only the arcs inside the arena: the circle may run far outside the plot.
+      const std::vector<std::vector<Eigen::Vector2d>> arcs =
+          InsideRuns(circle, scene.arena.size_m / 2.0);
+      for (const std::vector<Eigen::Vector2d>& arc : arcs) {
+        ground.FlatDashedPolyline(arc, M(kCircleWidth), 0, M(kCriticDash), M(kCriticGap),
+                                  Style::kCriticCircle, arcs.size() == 1 && arc.size() == circle.size());
+      }
+    }
+  }
+  ground.FlatPolyline(frame.estimate_W, M(kEstimateWidth), 0, Style::kEstimate);
+  ground.FlatDashedPolyline(frame.odometry_W, M(kOdometryWidth), 0, M(kDash), M(kDashGap),
+                            Style::kOdometry);
+  // A teleport (kidnap) is a jump, not a driven segment: the truth is cut at each break.
+  for (const std::vector<Eigen::Vector2d>& piece : SplitAt(frame.truth_W, frame.truth_breaks)) {
+    ground.FlatPolyline(piece, M(kTruthWidth), 0, Style::kTruth);
+  }
+}
+
+void Renderer::Impl::AddRejected(const FrameState& frame, const RenderOptions& options, WorldMesh* mesh) {
+  if (!options.overlays.rejected_fixes) return;
+  for (const Eigen::Vector2d& p : frame.rejected_W) {
+    mesh->FlatCross(p, M(9.0), M(2.0), 0, Style::kRejectedFix);
+  }
+}
+
+/// The drawn part of the beam: from start_m out of the turret centre to the first hit at
+/// sensor_ray.length_m, clipped to the inside of the walls. False if nothing is left.
+bool Renderer::Impl::RaySegment(const SceneDescription& scene, const FrameState& frame,
+                const RenderOptions& options, double start_m, Eigen::Vector2d* a,
+                Eigen::Vector2d* b) const {
+  if (!HasRay(frame, options)) return false;
+  const double angle = frame.X_WB.theta + frame.sensor_ray->theta_BS_rad;
+  const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+  const Eigen::Vector2d p = frame.X_WB.p;
+  double t0 = std::min(start_m, frame.sensor_ray->length_m);
+  double t1 = frame.sensor_ray->length_m;
+  if (!ClipToBox(p, dir, scene.arena.size_m / 2.0, &t0, &t1)) return false;
+  *a = p + t0 * dir;
+  *b = p + t1 * dir;
+  return true;
+}
+
+void Renderer::Impl::BuildTop(const SceneDescription& scene, const FrameState& frame,
+              const RenderOptions& options) {
+  AddFloor(scene, options, true);
+  for (const auto& [c, size] : Walls(scene)) ground.FlatRect(c, size, 0, 0, Style::kWall);
+  const double edge = M(kEdgeWidth);
+  for (const ObstacleConfig& o : scene.arena.obstacles) {
+    if (o.type == ObstacleConfig::Type::kCylinder) {
+      const int seg = detail::CircleSegments(o.radius_m * output_ppm * ss);
+      ground.FlatDisc(o.p_W, o.radius_m, 0, seg, Style::kObstacleEdge);
+      ground.FlatDisc(o.p_W, std::max(0.0, o.radius_m - edge), 0, seg, Style::kObstacle);
+    } else {
+      ground.FlatRect(o.p_W, o.size_m, o.yaw_rad, 0, Style::kObstacleEdge);
+      ground.FlatRect(o.p_W, (o.size_m - Eigen::Vector2d::Constant(2 * edge)).cwiseMax(0.0),
+                      o.yaw_rad, 0, Style::kObstacle);
+    }
+  }
+  AddPaths(scene, frame, options);
+
+  // The robot, seen from above: wheels, chassis with a light front wedge, turret.
+  const RobotGeometry& g = scene.robot;
+  const Pose2& X = frame.X_WB;
+  for (double side : {-1.0, 1.0}) {
+    markers.FlatRect(ToWorld(X, {0.0, side * g.wheel_base_m / 2.0}),
+                     {2.0 * g.wheel_radius_m, g.wheel_width_m}, X.theta, 0, Style::kWheel);
+  }
+  const Eigen::Vector2d chassis = g.chassis_size_m.head<2>();
+  markers.FlatRect(X.p, chassis, X.theta, 0, Style::kChassisEdge);
+  markers.FlatRect(X.p, (chassis - Eigen::Vector2d::Constant(2 * edge)).cwiseMax(0.0), X.theta, 0,
+                   Style::kChassis);
+  const double l = chassis.x();
+  const double w = chassis.y();
+  markers.Triangle(
+      {ToWorld(X, {0.44 * l, 0}).x(), ToWorld(X, {0.44 * l, 0}).y(), 0},
+      {ToWorld(X, {0.14 * l, 0.3 * w}).x(), ToWorld(X, {0.14 * l, 0.3 * w}).y(), 0},
+      {ToWorld(X, {0.14 * l, -0.3 * w}).x(), ToWorld(X, {0.14 * l, -0.3 * w}).y(), 0},
+      Eigen::Vector3d::UnitZ(), Style::kChassisFront);
+  const int tseg = detail::CircleSegments(g.turret_radius_m * output_ppm * ss);
+  markers.FlatDisc(X.p, g.turret_radius_m + edge, 0, tseg, Style::kTurretEdge);
+  markers.FlatDisc(X.p, g.turret_radius_m, 0, tseg, Style::kTurret);
+
+  Eigen::Vector2d ray0;
+  Eigen::Vector2d ray1;
+  if (RaySegment(scene, frame, options, g.turret_radius_m + edge, &ray0, &ray1)) {
+    markers.FlatSegment(ray0, ray1, M(kRayWidth), 0, Style::kSensorRay);
+  }
+  AddRejected(frame, options, &markers);
+
+  for (const BeaconConfig& b : scene.beacons) {
+    const double r = std::max(b.radius_m, M(kBeaconMinRadius));
+    const int seg = detail::CircleSegments((r + edge) * output_ppm * ss);
+    markers.FlatDisc(b.p_W, r + M(1.6), 0, seg, Style::kMarkerEdge);
+    markers.FlatDisc(b.p_W, r, 0, seg, BeaconColor(b.id));
+  }
+}
+
+void Renderer::Impl::BuildPerspective(const SceneDescription& scene, const FrameState& frame,
+                      const RenderOptions& options) {
+  AddFloor(scene, options, false);
+  for (const auto& [c, size] : Walls(scene)) {
+    solids.Box(c, 0, {size.x(), size.y(), scene.arena.wall_height_m}, 0, Style::kWall3d);
+  }
+  for (const ObstacleConfig& o : scene.arena.obstacles) {
+    if (o.type == ObstacleConfig::Type::kCylinder) {
+      ground.FlatDisc(o.p_W, o.radius_m * 1.15, 0, 48, Style::kShadow);
+      solids.Cylinder({o.p_W.x(), o.p_W.y(), 0}, {o.p_W.x(), o.p_W.y(), o.height_m}, o.radius_m,
+                      48, Style::kObstacle);
+    } else {
+      ground.FlatRect(o.p_W, o.size_m * 1.1, o.yaw_rad, 0, Style::kShadow);
+      solids.Box(o.p_W, 0, {o.size_m.x(), o.size_m.y(), o.height_m}, o.yaw_rad, Style::kObstacle);
+    }
+  }
+  AddPaths(scene, frame, options);
+  AddRejected(frame, options, &ground);
+
+  const RobotGeometry& g = scene.robot;
+  const Pose2& X = frame.X_WB;
+  const Eigen::Vector2d chassis = g.chassis_size_m.head<2>();
+  ground.FlatRect(X.p, chassis + Eigen::Vector2d::Constant(0.04), X.theta, 0, Style::kShadow);
+  for (double side : {-1.0, 1.0}) {
+    const double y = side * g.wheel_base_m / 2.0;
+    const Eigen::Vector2d a = ToWorld(X, {0, y - g.wheel_width_m / 2});
+    const Eigen::Vector2d b = ToWorld(X, {0, y + g.wheel_width_m / 2});
+    solids.Cylinder({a.x(), a.y(), g.wheel_radius_m}, {b.x(), b.y(), g.wheel_radius_m},
+                    g.wheel_radius_m, 32, Style::kWheel);
+  }
+  solids.Box(X.p, g.chassis_clearance_m, g.chassis_size_m, X.theta, Style::kChassis);
+  const double top_z = g.chassis_clearance_m + g.chassis_size_m.z();
+  const double l = chassis.x();
+  const double w = chassis.y();
+  const double zf = top_z + 0.002;
+  const Eigen::Vector2d f0 = ToWorld(X, {0.44 * l, 0});
+  const Eigen::Vector2d f1 = ToWorld(X, {0.14 * l, 0.3 * w});
+  const Eigen::Vector2d f2 = ToWorld(X, {0.14 * l, -0.3 * w});
+  solids.Triangle({f0.x(), f0.y(), zf}, {f1.x(), f1.y(), zf}, {f2.x(), f2.y(), zf},
+                  Eigen::Vector3d::UnitZ(), Style::kChassisFront);
+  const double turret_top = top_z + g.turret_height_m;
+  solids.Cylinder({X.p.x(), X.p.y(), top_z}, {X.p.x(), X.p.y(), turret_top}, g.turret_radius_m,
+                  32, Style::kTurret);
+  Eigen::Vector2d p0;
+  Eigen::Vector2d p1;
+  if (RaySegment(scene, frame, options, g.turret_radius_m, &p0, &p1)) {
+    const double z = top_z + g.turret_height_m / 2.0;
+    solids.Cylinder({p0.x(), p0.y(), z}, {p1.x(), p1.y(), z}, M(kRayWidth) / 2.0, 8,
+                    Style::kSensorRay);
+  }
+  for (const BeaconConfig& b : scene.beacons) {
+    const double r = std::max(b.radius_m, M(4.0));
+    ground.FlatDisc(b.p_W, r * 2.2, 0, 32, Style::kShadow);
+    solids.Cylinder({b.p_W.x(), b.p_W.y(), 0}, {b.p_W.x(), b.p_W.y(), b.height_m}, r, 32,
+                    BeaconColor(b.id));
+  }
+}
+
+}  // namespace totalsim::render

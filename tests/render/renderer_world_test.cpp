@@ -1,0 +1,156 @@
+// Tests of render/renderer_world.cpp: the world layers tell the truth. Where truth, estimate
+// and odometry coincide the truth is still the colour on the path; the beam ends where the
+// simulation says it hits and never runs through a wall; a teleport is not drawn as a drive.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "render/renderer.hpp"
+#include "render/style.hpp"
+#include "render_test_util.hpp"
+
+namespace totalsim::render {
+namespace {
+
+using test::KnownFrame;
+using test::KnownScene;
+using test::Near;
+using test::PixelAt;
+using test::SmallOptions;
+using test::ToString;
+
+class RendererWorldTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { renderer_ = new Renderer(); }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    renderer_ = nullptr;
+  }
+  static Renderer& renderer() { return *renderer_; }
+
+ private:
+  static Renderer* renderer_;
+};
+
+Renderer* RendererWorldTest::renderer_ = nullptr;
+
+/// The beam colour over the light floor: clearly red (the orange odometry is kept away).
+bool Reddish(Rgba8 c) { return c.r > c.g + 80 && c.r > c.b + 80 && c.g < 120; }
+
+TEST_F(RendererWorldTest, TruthIsVisibleWhereEstimateAndOdometryCoincideWithIt) {
+  const SceneDescription scene = KnownScene();
+  FrameState frame = KnownFrame();
+  frame.estimate_W = frame.truth_W;
+  frame.odometry_W = frame.truth_W;
+  for (View view : {View::kTop, View::kPerspective}) {
+    const RenderOptions options = SmallOptions(view);
+    const Image image = renderer().Render(scene, frame, options);
+    const Camera camera = ComputeCamera(scene, options);
+    int truth = 0;
+    int dark = 0;
+    int estimate_beside = 0;
+    for (const Eigen::Vector2d& p : frame.truth_W) {
+      const Eigen::Vector2d q = camera.ProjectToPixel({p.x(), p.y(), 0.0});
+      const Rgba8 c = PixelAt(image, q);
+      truth += Near(c, Style::kTruth) ? 1 : 0;
+      dark += c.r < 110 && c.g < 110 && c.b < 110 ? 1 : 0;
+      // The estimate still shows as a blue band beside the truth, within 5 px.
+      bool blue = false;
+      for (int dy = -5; dy <= 5; ++dy) {
+        const Rgba8 e = PixelAt(image, q + Eigen::Vector2d(0.0, dy));
+        blue |= e.b > e.r + 50 && e.b > e.g + 20;
+      }
+      estimate_beside += blue ? 1 : 0;
+    }
+    const int n = static_cast<int>(frame.truth_W.size());
+    if (view == View::kTop) {
+      EXPECT_EQ(truth, n);  // the exact truth colour at every truth point
+    } else {
+      // Far away the lines are thinner than a pixel and labels may cover some: mostly dark.
+      EXPECT_GE(dark, n * 3 / 4);
+    }
+    EXPECT_GE(estimate_beside, view == View::kTop ? n : n * 3 / 4) << "view " << static_cast<int>(view);
+  }
+}
+
+/// Pixels along the beam of a robot at (-1, -1.4) looking east (+x), at distances d.
+std::vector<Rgba8> AlongBeam(const Image& image, const Camera& camera,
+                             const std::vector<double>& d) {
+  std::vector<Rgba8> out;
+  for (double s : d) out.push_back(PixelAt(image, camera.ProjectToPixel({-1.0 + s, -1.4, 0.0})));
+  return out;
+}
+
+std::vector<double> Range(double a, double b) {
+  std::vector<double> d;
+  for (double s = a; s <= b + 1e-9; s += 0.02) d.push_back(s);
+  return d;
+}
+
+TEST_F(RendererWorldTest, BeamEndsAtItsFirstHit) {
+  const SceneDescription scene = KnownScene();
+  FrameState frame = KnownFrame();
+  const RenderOptions options = SmallOptions();
+  const Camera camera = ComputeCamera(scene, options);
+  for (double hit : {0.8, 1.7}) {
+    frame.sensor_ray = SensorRay{0.0, hit};
+    const Image image = renderer().Render(scene, frame, options);
+    for (const Rgba8& c : AlongBeam(image, camera, Range(0.15, hit - 0.03))) {
+      EXPECT_TRUE(Reddish(c)) << "hit " << hit << ": " << ToString(c);
+    }
+    for (const Rgba8& c : AlongBeam(image, camera, Range(hit + 0.03, hit + 0.6))) {
+      EXPECT_FALSE(Reddish(c)) << "hit " << hit << ": " << ToString(c);
+    }
+  }
+}
+
+TEST_F(RendererWorldTest, BeamNeverRunsThroughTheWall) {
+  const SceneDescription scene = KnownScene();  // inner wall face at x = 2
+  FrameState frame = KnownFrame();
+  frame.sensor_ray = SensorRay{0.0, 25.0};  // a length past the wall: drawn up to it only
+  const RenderOptions options = SmallOptions();
+  const Camera camera = ComputeCamera(scene, options);
+  const Image image = renderer().Render(scene, frame, options);
+  for (const Rgba8& c : AlongBeam(image, camera, Range(0.15, 2.97))) EXPECT_TRUE(Reddish(c));
+  // Wall (x in [2, 2.05]), margin and side panel: no beam colour anywhere beyond x = 2.
+  const Eigen::Vector2d wall = camera.ProjectToPixel({2.0, -1.4, 0.0});
+  const int row = static_cast<int>(std::floor(wall.y()));
+  for (int x = static_cast<int>(std::ceil(wall.x())) + 1; x < image.width; ++x) {
+    EXPECT_FALSE(Reddish(image.At(x, row))) << "column " << x;
+  }
+}
+
+TEST_F(RendererWorldTest, KidnapIsAJumpNotADrive) {
+  const SceneDescription scene = KnownScene();
+  FrameState frame = KnownFrame();
+  frame.estimate_W.clear();
+  frame.odometry_W.clear();
+  frame.sensor_ray.reset();
+  frame.truth_W = test::Line(-1.6, -0.4, 0.3);
+  const std::size_t jump = frame.truth_W.size();
+  for (const Eigen::Vector2d& p : test::Line(0.4, 1.6, 1.0)) frame.truth_W.push_back(p);
+  const Eigen::Vector2d from = frame.truth_W[jump - 1];
+  const Eigen::Vector2d to = frame.truth_W[jump];
+  const RenderOptions options = SmallOptions();
+  const Camera camera = ComputeCamera(scene, options);
+  auto on_jump = [&](const Image& image) {
+    int n = 0;
+    for (double t = 0.2; t <= 0.8; t += 0.05) {
+      const Eigen::Vector2d p = from + t * (to - from);
+      n += Near(PixelAt(image, camera.ProjectToPixel({p.x(), p.y(), 0.0})), Style::kTruth) ? 1 : 0;
+    }
+    return n;
+  };
+  // Without the break the two are joined (the test can tell); with it they are not.
+  EXPECT_GT(on_jump(renderer().Render(scene, frame, options)), 8);
+  frame.truth_breaks = {jump};
+  const Image image = renderer().Render(scene, frame, options);
+  EXPECT_EQ(on_jump(image), 0);
+  // Both pieces are still drawn.
+  EXPECT_TRUE(Near(PixelAt(image, camera.ProjectToPixel({-1.0, 0.3, 0.0})), Style::kTruth));
+  EXPECT_TRUE(Near(PixelAt(image, camera.ProjectToPixel({1.0, 1.0, 0.0})), Style::kTruth));
+}
+
+}  // namespace
+}  // namespace totalsim::render
