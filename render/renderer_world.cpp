@@ -167,7 +167,7 @@ void Renderer::Impl::BuildTop(const SceneDescription& scene, const FrameState& f
   AddPaths(scene, frame, options);
 
   // The robot, seen from above: wheels, chassis with a light front wedge, turret.
-  const RobotGeometry& g = scene.robot;
+  const RobotAppearance& g = scene.robot;
   const Pose2& X = frame.X_WB;
   for (double side : {-1.0, 1.0}) {
     markers.FlatRect(ToWorld(X, {0.0, side * g.wheel_base_m / 2.0}),
@@ -222,7 +222,7 @@ void Renderer::Impl::BuildPerspective(const SceneDescription& scene, const Frame
   AddPaths(scene, frame, options);
   AddRejected(frame, options, &ground);
 
-  const RobotGeometry& g = scene.robot;
+  const RobotAppearance& g = scene.robot;
   const Pose2& X = frame.X_WB;
   const Eigen::Vector2d chassis = g.chassis_size_m.head<2>();
   ground.FlatRect(X.p, chassis + Eigen::Vector2d::Constant(0.04), X.theta, 0, Style::kShadow);

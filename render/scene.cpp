@@ -27,41 +27,25 @@ void RequireIntInRange(const std::string& field, int value, int lo, int hi) {
 
 }  // namespace
 
-void RobotGeometry::Validate() const {
-  RequireInRange("wheel_radius_m", wheel_radius_m, 0.0, 1.0, true);
-  RequireInRange("wheel_base_m", wheel_base_m, 0.0, 5.0, true);
-  RequireInRange("wheel_width_m", wheel_width_m, 0.0, 0.5, true);
-  RequireInRange("chassis_size_m.x", chassis_size_m.x(), 0.0, 5.0, true);
-  RequireInRange("chassis_size_m.y", chassis_size_m.y(), 0.0, 5.0, true);
-  RequireInRange("chassis_size_m.z", chassis_size_m.z(), 0.0, 5.0, true);
-  RequireInRange("chassis_clearance_m", chassis_clearance_m, 0.0, 1.0);
-  RequireInRange("turret_radius_m", turret_radius_m, 0.0, 1.0, true);
-  RequireInRange("turret_height_m", turret_height_m, 0.0, 1.0, true);
+void RobotAppearance::Validate() const {
+  RobotGeometry::Validate();
+  RequireInRange("turret_radius_m", turret_radius_m, 0.0, 1.0, /*lo_open=*/true);
+  RequireInRange("turret_height_m", turret_height_m, 0.0, 1.0, /*lo_open=*/true);
 }
 
 void SceneDescription::Validate() const {
-  RequireInRange("arena.size_m.x", arena.size_m.x(), 0.0, 1000.0, true);
-  RequireInRange("arena.size_m.y", arena.size_m.y(), 0.0, 1000.0, true);
-  RequireInRange("arena.wall_height_m", arena.wall_height_m, 0.0, 100.0, true);
-  RequireInRange("arena.wall_thickness_m", arena.wall_thickness_m, 0.0, 10.0, true);
-  for (std::size_t i = 0; i < arena.obstacles.size(); ++i) {
-    const ObstacleConfig& o = arena.obstacles[i];
-    const std::string f = "arena.obstacles[" + std::to_string(i) + "]";
-    RequireFinite2(f + ".p_W", o.p_W);
-    RequireInRange(f + ".height_m", o.height_m, 0.0, 100.0, true);
-    RequireFinite(f + ".yaw_rad", o.yaw_rad);
-    if (o.type == ObstacleConfig::Type::kCylinder) {
-      RequireInRange(f + ".radius_m", o.radius_m, 0.0, 100.0, true);
-    } else {
-      RequireInRange(f + ".size_m.x", o.size_m.x(), 0.0, 100.0, true);
-      RequireInRange(f + ".size_m.y", o.size_m.y(), 0.0, 100.0, true);
-    }
+  // The arena and beacons are checked by their own (core) rules, the ones the simulator uses.
+  try {
+    arena.Validate();
+  } catch (const ValidationError& e) {
+    throw e.Nested("arena");
   }
   for (std::size_t i = 0; i < beacons.size(); ++i) {
-    const std::string f = "beacons[" + std::to_string(i) + "]";
-    RequireFinite2(f + ".p_W", beacons[i].p_W);
-    RequireInRange(f + ".radius_m", beacons[i].radius_m, 0.0, 10.0, true);
-    RequireInRange(f + ".height_m", beacons[i].height_m, 0.0, 100.0, true);
+    try {
+      beacons[i].Validate();
+    } catch (const ValidationError& e) {
+      throw e.Nested("beacons[" + std::to_string(i) + "]");
+    }
   }
   try {
     robot.Validate();

@@ -12,20 +12,16 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/robot_geometry.hpp"
 #include "core/world_description.hpp"
 
 namespace totalsim::render {
 
-/// The robot's shape, as far as drawing needs it (a subset of robot::RobotParams plus the
-/// sensor turret, which the physics does not model).
-struct RobotGeometry {
-  double wheel_radius_m = 0.05;                      ///< (m); (0, 1]
-  double wheel_base_m = 0.30;                        ///< wheel contact distance (m); (0, 5]
-  double wheel_width_m = 0.02;                       ///< (m); (0, 0.5]
-  Eigen::Vector3d chassis_size_m{0.30, 0.24, 0.08};  ///< length, width, height (m); each (0, 5]
-  double chassis_clearance_m = 0.02;                 ///< chassis bottom above ground (m); [0, 1]
-  double turret_radius_m = 0.035;                    ///< sensor turret on top (m); (0, 1]
-  double turret_height_m = 0.05;                     ///< (m); (0, 1]
+/// The robot as drawn: its shape (core/robot_geometry.hpp, the one the physics uses) plus the
+/// sensor turret on top, which the physics does not model.
+struct RobotAppearance : RobotGeometry {
+  double turret_radius_m = 0.035;  ///< (m); (0, 1]
+  double turret_height_m = 0.05;   ///< (m); (0, 1]
   void Validate() const;
 };
 
@@ -33,7 +29,7 @@ struct RobotGeometry {
 struct SceneDescription {
   ArenaConfig arena;                  ///< walls around arena.size_m, obstacles inside
   std::vector<BeaconConfig> beacons;  ///< any number; colour and label by id
-  RobotGeometry robot;
+  RobotAppearance robot;
   /// Checks every field (sizes positive and finite, positions finite).
   void Validate() const;
 };

@@ -64,7 +64,7 @@ TEST(SceneDescriptionTest, BadFieldsAreNamed) {
   EXPECT_EQ(FieldOf(s), "robot.wheel_radius_m");
   s = test::KnownScene();
   s.beacons[2].p_W.x() = INFINITY;
-  EXPECT_EQ(FieldOf(s), "beacons[2].p_W.x");
+  EXPECT_EQ(FieldOf(s), "beacons[2].p_W[0]");  // the simulator's path syntax: one rule for both
 }
 
 TEST(FrameStateTest, BadFieldsAreNamed) {
