@@ -19,7 +19,9 @@
 
 #include "core/geometry.hpp"
 #include "core/measurements.hpp"
+#include "localization/odometry_buffer.hpp"
 #include "localization/pose_ekf.hpp"
+#include "localization/total_jacobian.hpp"
 #include "localization/total.hpp"
 
 namespace totalsim::localization {
@@ -118,62 +120,6 @@ struct LocalizerParams {
   /// Throws ValidationError naming the field, its value and the allowed range.
   void Validate() const;
 };
-
-/// Recent odometry poses X_OB(t), a bounded ring buffer with linear interpolation in time.
-class OdometryBuffer {
- public:
-  /// Throws std::invalid_argument when capacity < 2.
-  explicit OdometryBuffer(std::size_t capacity);
-
-  /// Appends a sample; the oldest one is dropped when full. Returns false (and ignores the
-  /// sample) when a number is not finite or t_s is earlier than the newest sample; a sample
-  /// at the same time as the newest replaces it.
-  bool Push(double t_s, const Pose2& X_OB);
-
-  /// X_OB at t_s: linear interpolation of position and (shortest-arc) heading between the
-  /// bracketing samples; the newest sample when t_s is later than it (no extrapolation).
-  /// nullopt when the buffer is empty or t_s is earlier than the oldest sample.
-  std::optional<Pose2> At(double t_s) const;
-
-  std::size_t size() const { return size_; }
-  std::size_t capacity() const { return ring_.size(); }
-  bool empty() const { return size_ == 0; }
-  /// Time of the oldest / newest sample (s); NaN when empty.
-  double oldest_t_s() const;
-  double newest_t_s() const;
-
- private:
-  struct Sample {
-    double t_s = 0.0;
-    Pose2 X_OB;
-  };
-  const Sample& Get(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
-
-  std::vector<Sample> ring_;
-  std::size_t head_ = 0;  // index of the oldest sample
-  std::size_t size_ = 0;
-};
-
-/// Step of the central differences of TotalPoseJacobian (rad). The ToTal pose is smooth in the
-/// bearings away from the critic circle: the truncation error is O(h^2) (1e-12 relative) and
-/// the rounding error about eps * |p| / h (1e-9 m/rad for poses of a few metres).
-inline constexpr double kTotalJacobianStepRad = 1e-6;
-
-/// J = d(x, y, theta)/d(phi_1, phi_2, phi_3) of the ToTal pose, by central differences through
-/// the solver (6 extra solves). Column i is the sensitivity to phi_i (m/rad, m/rad, rad/rad).
-/// Entries are NaN when a perturbed solve is not ok.
-Eigen::Matrix3d TotalPoseJacobian(const TotalSolver& solver, const BearingTriplet& phi,
-                                  double step_rad = kTotalJacobianStepRad);
-
-/// First-order covariance of the ToTal pose for independent bearing noise of standard
-/// deviation bearing_noise_std (rad): J sigma^2 J^T (m^2, m rad, rad^2). It scales like
-/// sigma / |D| in position, as eq. (31) states. NaN entries when the Jacobian has them.
-Eigen::Matrix3d TotalFixCovariance(const TotalSolver& solver, const BearingTriplet& phi,
-                                   double bearing_noise_std);
-
-/// The same with one variance per bearing (rad^2): J diag(bearing_var_rad2) J^T.
-Eigen::Matrix3d TotalFixCovariance(const TotalSolver& solver, const BearingTriplet& phi,
-                                   const Eigen::Vector3d& bearing_var_rad2);
 
 /// What became of a fix.
 enum class FixOutcome : std::uint8_t {
