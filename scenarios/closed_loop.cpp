@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 #include "localization/beacon_localizer.hpp"
 #include "scenarios/localization_health.hpp"
 #include "scenarios/seeds.hpp"
+#include "scenarios/trajectory_columns.hpp"
 #include "sensor/beacon_sensor.hpp"
 
 namespace totalsim::scenarios {
@@ -128,12 +130,21 @@ class ClosedLoopObserver final : public RunObserver {
     Publish(state);
   }
 
-  std::vector<std::string> ExtraColumns() const override { return {"inv_abs_d", "fix_accepted"}; }
+  std::vector<std::string> ExtraColumns() const override {
+    return {std::begin(kSensorColumns), std::end(kSensorColumns)};
+  }
 
   void OnSample(const RunState& state, std::vector<double>& values) override {
+    // In the order of kSensorColumns (scenarios/trajectory_columns.hpp).
     const auto& fix = localizer_.last_fix();
     values.push_back(fix ? fix->result.inv_abs_d : kNaN);
     values.push_back(fix && fix->accepted() ? 1.0 : 0.0);
+    values.push_back(sensor_.last_ray_angle_rad());
+    values.push_back(sensor_.last_ray_range_m());
+    values.push_back(static_cast<double>(localizer_.counters().fixes_accepted));
+    values.push_back(static_cast<double>(localizer_.counters().fixes_rejected));
+    values.push_back(rejected_W_.empty() ? kNaN : rejected_W_.back().x());
+    values.push_back(rejected_W_.empty() ? kNaN : rejected_W_.back().y());
     if (kidnap_step_ >= 0 && state.step >= kidnap_step_) {
       const double e_pos = (state.X_WB_est.p - state.X_WB_true.p).norm();
       const double e_head =
@@ -252,8 +263,8 @@ class ClosedLoopObserver final : public RunObserver {
     // "none" while the localizer has no pose: the estimate is then the start pose moved by
     // odometry, not the product of the fusion mode.
     state.estimate_source = localizer_.estimate().initialized ? source_ : kNoEstimateSource;
-    state.sensor_beam_rad = sensor_.beam_angle_rad();
-    state.sensor_range_m = sensor_range_m_;
+    state.sensor_beam_rad = sensor_.last_ray_angle_rad();
+    state.sensor_range_m = std::min(sensor_.last_ray_range_m(), sensor_range_m_);
     state.rejected_fixes_W = rejected_W_;
     state.fixes_accepted = localizer_.counters().fixes_accepted;
     state.fixes_rejected = localizer_.counters().fixes_rejected;

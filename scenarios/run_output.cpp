@@ -1,5 +1,7 @@
 #include "scenarios/run_output.hpp"
 
+#include "scenarios/trajectory_columns.hpp"
+
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -92,6 +94,7 @@ bool IsRunFileKind(const std::string& name) {
   const auto plain = [](std::string_view part) {
     return part.find('/') == std::string_view::npos && part.find("..") == std::string_view::npos;
   };
+  if (name == kErrorPlotFile) return true;
   if (StartsEnds(name, "snapshot_", ".png")) return plain(name);
   if (StartsEnds(name, "frames/frame_", ".png")) return plain(std::string_view(name).substr(7));
   return false;
@@ -223,17 +226,14 @@ void RunOutput::WriteCsv(std::string_view bytes) {
 
 void RunOutput::WriteSample(const TrajectorySample& s, const std::vector<double>& extra) {
   row_.clear();
-  AppendNumber(row_, s.t_s);
-  for (const Pose2* X : {&s.X_WB_true, &s.X_WB_est, &s.X_WB_odom}) {
-    for (double v : {X->p.x(), X->p.y(), X->theta}) {
-      row_ += ',';
-      AppendNumber(row_, v);
-    }
-  }
-  row_ += ',';
-  AppendNumber(row_, s.ticks_left);
-  row_ += ',';
-  AppendNumber(row_, s.ticks_right);
+  TrajectoryRecord record;
+  record.t_s = s.t_s;
+  record.X_WB_true = s.X_WB_true;
+  record.X_WB_est = s.X_WB_est;
+  record.X_WB_odom = s.X_WB_odom;
+  record.ticks_left = static_cast<double>(s.ticks_left);
+  record.ticks_right = static_cast<double>(s.ticks_right);
+  AppendStandardColumns(row_, record);
   for (double v : extra) {
     row_ += ',';
     AppendNumber(row_, v);

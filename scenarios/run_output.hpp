@@ -62,9 +62,14 @@ std::string RunScenarioFingerprint(const Scenario& scenario);
 inline constexpr const char* kRunFixedFiles[] = {"trajectory.csv", "true.tum",      "estimate.tum",
                                                  "odometry.tum",   "scenario.yaml", "summary.json"};
 
+/// The error plot of a run (position and heading error against time), drawn unless
+/// --no-render.
+inline constexpr const char* kErrorPlotFile = "error.png";
+
 /// True when name (relative to a run directory, '/' separated) is of a kind a run writes: one
-/// of kRunFixedFiles, "snapshot_*.png", or "frames/frame_*.png". Only such files are ever
-/// replaced or removed in a run directory.
+/// of kRunFixedFiles, kErrorPlotFile, "snapshot_*.png" (snapshot_<T>s.png for the top view,
+/// snapshot_<T>s_perspective.png for the perspective one), or "frames/frame_*.png". Only such
+/// files are ever replaced or removed in a run directory.
 bool IsRunFileKind(const std::string& name);
 
 /// The files of a directory that a totalsim command wrote, as its manifest says: a JSON object

@@ -158,12 +158,12 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (stop_requested()) throw RunInterrupted(0.0, scenario.duration_s);
 
   // Open the output first: an unwritable directory fails before any simulation work.
+  std::vector<std::string> extra_columns;
+  for (const RunObserver* o : observers) {
+    for (std::string& c : o->ExtraColumns()) extra_columns.push_back(std::move(c));
+  }
   std::unique_ptr<RunOutput> output;
   if (options.out_dir) {
-    std::vector<std::string> extra_columns;
-    for (const RunObserver* o : observers) {
-      for (std::string& c : o->ExtraColumns()) extra_columns.push_back(std::move(c));
-    }
     std::vector<RunOutput::ExtraFile> extra_files;
     for (const auto& [name, bytes] : options.extra_files) extra_files.push_back({name, bytes});
     output = std::make_unique<RunOutput>(
@@ -180,6 +180,7 @@ RunSummary RunScenario(const Scenario& scenario, const RunOptions& options) {
   state.X_WB_true = robot.TruePose();
   state.X_WB_odom = robot.odometry().pose();
   state.X_WB_est = state.X_WB_odom;
+  state.extra_columns = extra_columns;
   for (RunObserver* o : observers) o->OnStart(state);
 
   PoseErrorStats estimate_errors;

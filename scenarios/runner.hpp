@@ -116,6 +116,10 @@ struct RunState {
   /// (0 without one): fixes fused into the estimate, and fixes rejected by its gates.
   std::int64_t fixes_accepted = 0;
   std::int64_t fixes_rejected = 0;
+  /// Names of the extra trajectory.csv columns of every observer, in order (set before
+  /// OnStart, also without an output directory): an observer's OnSample sees the values of
+  /// the observers before it under these names (scenarios/trajectory_columns.hpp).
+  std::vector<std::string> extra_columns;
 };
 
 /// A plug-in of the run loop (sensor, localizer, renderer, probes in tests). Every hook has an
@@ -129,7 +133,8 @@ class RunObserver {
   virtual void OnStep(RunState&) {}
   /// Names of extra trajectory.csv columns, appended after the standard ones.
   virtual std::vector<std::string> ExtraColumns() const { return {}; }
-  /// On every sample: append one value per ExtraColumns() entry to values.
+  /// On every sample: append one value per ExtraColumns() entry to values (which holds those
+  /// of the observers before, named by RunState::extra_columns).
   virtual void OnSample(const RunState&, std::vector<double>& /*values*/) {}
   /// Once at the end, before summary.json is written; may add to summary.extra.
   virtual void OnFinish(const RunState&, RunSummary&) {}

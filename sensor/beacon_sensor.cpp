@@ -43,7 +43,8 @@ BeaconSensor::BeaconSensor(const SensorParams& params, std::uint64_t seed)
       ray_step_rad_(kTwoPi / params.rays_per_rev),
       rays_per_s_(static_cast<double>(params.rays_per_rev) * params.rotation_hz),
       r0_(sign_ * DegToRad(params.initial_angle_deg) / ray_step_rad_),
-      rng_(seed) {
+      rng_(seed),
+      last_ray_range_m_(params_.max_range_m) {
   // A few passes per step at most in any sensible scene; more only grows the capacity once.
   detections_.reserve(16);
   missed_ids_.reserve(16);
@@ -101,6 +102,9 @@ std::span<const BeaconDetection> BeaconSensor::Update(const sim::World& world,
                    std::span<sim::RayHit>(hits_.data(), count));
     for (std::size_t i = 0; i < count; ++i) ProcessHit(j0 + static_cast<std::int64_t>(i), hits_[i]);
     rays_cast_ += static_cast<std::int64_t>(count);
+    const std::int64_t j_last = j0 + static_cast<std::int64_t>(count) - 1;
+    last_ray_angle_rad_ = static_cast<double>(FloorMod(sign * j_last, n_rays)) * ray_step_rad_;
+    last_ray_range_m_ = hits_[count - 1].fraction * params_.max_range_m;
   }
   next_ray_ = std::max(next_ray_, last_ray + 1);
   last_t_s_ = t_s;

@@ -76,6 +76,12 @@ class BeaconSensor {
   double TurretAngleAt(double t_s) const;
   /// The beam angle at the last Update() (rad, as TurretAngleAt); for a rendering overlay.
   double beam_angle_rad() const { return TurretAngleAt(last_t_s_); }
+  /// The last ray cast (by the last Update() that cast one): its grid angle relative to the
+  /// chassis x axis, counter-clockwise, in [0, 2 pi), and the distance from the turret axis to
+  /// the first thing it hit (m), max_range_m when it hit nothing. Before any ray: 0 and
+  /// max_range_m. For the rendering overlay (the beam drawn up to what it hits).
+  double last_ray_angle_rad() const { return last_ray_angle_rad_; }
+  double last_ray_range_m() const { return last_ray_range_m_; }
   /// World position of the turret axis, at beam height, for the chassis pose X_WB (m).
   Eigen::Vector3d TurretPosition(const Pose2& X_WB) const;
 
@@ -127,6 +133,8 @@ class BeaconSensor {
   std::int64_t pass_first_ray_ = 0;  // first ray hitting the beacon
   std::int64_t pass_last_ray_ = 0;   // last ray hitting it so far
 
+  double last_ray_angle_rad_ = 0.0;
+  double last_ray_range_m_ = 0.0;  // set to max_range_m by the constructor
   std::int64_t rays_cast_ = 0;
   std::int64_t passes_seen_ = 0;
   std::int64_t passes_missed_ = 0;

@@ -26,6 +26,7 @@
 #include "apps/totalsim/render_observer.hpp"
 #include "scenarios/run_output.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "scenarios/trajectory_columns.hpp"
 
 namespace totalsim::app {
 namespace {
@@ -79,11 +80,8 @@ scenarios::RenderView ParseView(const std::string& text) {
   throw BadInput("--view " + text + ": unknown view; one of top, perspective, both");
 }
 
-/// One row of trajectory.csv, the columns the pictures need.
-struct Row {
-  double t_s;
-  Pose2 X_WB_true, X_WB_est, X_WB_odom;
-};
+/// One row of trajectory.csv, every column the table knows (scenarios/trajectory_columns.hpp).
+using Row = scenarios::TrajectoryRecord;
 
 /// Largest |x| or |y| (m) of a pose in a trajectory.csv that render accepts: 100 times the
 /// largest coordinate a scenario may hold. Beyond it (1e300, inf) the row is damaged.
@@ -127,6 +125,8 @@ Trajectory ReadTrajectory(const fs::path& path) {
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
+  // The pose columns must be there; every other column the table knows is read too (the
+  // sensor columns carry the overlays), unknown ones are skipped.
   const char* wanted[] = {"t",     "x_true",    "y_true", "theta_true", "x_est",
                           "y_est", "theta_est", "x_odom", "y_odom",     "theta_odom"};
   std::vector<std::size_t> column;
@@ -138,6 +138,10 @@ Trajectory ReadTrajectory(const fs::path& path) {
     }
     column.push_back(i);
   }
+  const std::vector<const scenarios::TrajectoryColumn*> known =
+      scenarios::MapTrajectoryHeader(header);
+  std::vector<bool> is_pose(header.size(), false);
+  for (std::size_t i : column) is_pose[i] = true;
   std::vector<std::string_view> fields;
   int line_no = 1;
   while (next_line(at, line)) {
@@ -187,8 +191,21 @@ Trajectory ReadTrajectory(const fs::path& path) {
       throw BadInput(where + "column " + std::to_string(column[0] + 1) + " 't': " + times +
                      ": rows are out of order (t must increase)");
     }
-    out.rows.push_back(
-        {v[0], Pose2{{v[1], v[2]}, v[3]}, Pose2{{v[4], v[5]}, v[6]}, Pose2{{v[7], v[8]}, v[9]}});
+    Row row;
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (!known[i] || is_pose[i]) continue;
+      double value = 0.0;
+      if (!ParseDouble(fields[i], value)) {
+        throw BadInput(where + "column " + std::to_string(i + 1) + " '" + header[i] +
+                       "': " + std::string(fields[i]) + " is not a number");
+      }
+      known[i]->set(row, value);
+    }
+    row.t_s = v[0];
+    row.X_WB_true = Pose2{{v[1], v[2]}, v[3]};
+    row.X_WB_est = Pose2{{v[4], v[5]}, v[6]};
+    row.X_WB_odom = Pose2{{v[7], v[8]}, v[9]};
+    out.rows.push_back(row);
   }
   if (out.rows.empty()) throw BadInput(path.string() + ": no rows");
   return out;
@@ -289,6 +306,7 @@ int Render(const RenderArgs& args) {
   scenarios::Scenario scenario;
   std::vector<Row> rows;
   PicturePlan plan;
+  std::unique_ptr<render::OffscreenContext> context;  // opened once, draws the pictures
   try {
     scenario = scenarios::LoadScenarioFile(yaml_path);
     Trajectory trajectory = ReadTrajectory(csv_path);
@@ -299,7 +317,7 @@ int Render(const RenderArgs& args) {
     if (view) plan.view = *view;
     if (!args.backend.empty()) plan.backend = *ParseRenderBackend(args.backend);
     try {
-      plan.CheckBackend();
+      context = plan.OpenBackend();
     } catch (const std::runtime_error& e) {
       throw BadInput(std::string("render.backend ") + scenarios::RenderBackendName(plan.backend) +
                      ": " + e.what());
@@ -369,6 +387,7 @@ int Render(const RenderArgs& args) {
     return kExitUsage;
   }
   RunPictures pictures(scenario, plan);
+  pictures.AdoptContext(std::move(context));
   // Pictures planned, for the estimate: frames, single snapshots, every_s ones, the end one.
   const double last_s = rows.back().t_s;
   double planned = static_cast<double>(plan.snapshots_s.size()) + (plan.snapshot_at_end ? 1 : 0);
@@ -396,7 +415,7 @@ int Render(const RenderArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   double done = 0.0;
   for (const Row& row : rows) {
-    pictures.AddSample(row.t_s, row.X_WB_true, row.X_WB_est, row.X_WB_odom);
+    pictures.AddRecord(row);
     done += 1.0;
     progress.Update(done, std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
                               .count());
@@ -414,7 +433,13 @@ int Render(const RenderArgs& args) {
     return kExitUsage;
   }
   if (!args.video.empty()) {
-    AssembleVideo(plan.out_dir / "frames", 1.0 / plan.frames_every_s, args.video);
+    try {
+      AssembleVideo(plan.out_dir / "frames", 1.0 / plan.frames_every_s, args.video,
+                    RunPictures::FramePattern(plan.view));
+    } catch (const std::runtime_error& e) {
+      std::cerr << "totalsim render: error: " << e.what() << "\n";
+      return kExitUsage;
+    }
   }
   std::printf("%s: drew %zu picture(s) into %s in %.0f ms%s%s\n", scenario.name.c_str(),
               pictures.written().size(), plan.out_dir.string().c_str(),
@@ -431,7 +456,8 @@ Command AddRenderCommand(CLI::App& root) {
   command.app = root.add_subcommand(
       "render",
       "Draw the pictures of a finished run again from RUN_DIR/scenario.yaml and trajectory.csv, "
-      "without simulating: the render: section's snapshots, or those of --at. trajectory.csv "
+      "without simulating: the render: section's snapshots, or those of --at (a perspective "
+      "view as snapshot_<T>s_perspective.png, never over a top view), and error.png. trajectory.csv "
       "must be the run's (summary.json's fingerprints), complete, ordered and finite. Exit 0 on "
       "success, 2 on bad input (a damaged or foreign run file, named with its line and column; "
       "a picture in --out that no totalsim command wrote; ffmpeg failing).");

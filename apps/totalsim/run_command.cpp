@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -121,16 +122,20 @@ int Run(const RunArgs& args) {
   std::optional<RenderObserver> renderer;
   if (!args.no_render) {
     // A back end that cannot draw is an error before the simulation, not after it.
-    const bool draws = plan.snapshot_at_end || !plan.snapshots_s.empty() || plan.every_s > 0.0 ||
-                       plan.frames_every_s > 0.0;
+    // The context opened for the check draws the pictures: one context per run.
+    std::unique_ptr<render::OffscreenContext> context;
+    double context_s = 0.0;
     try {
-      if (draws) plan.CheckBackend();
+      const auto start = std::chrono::steady_clock::now();
+      if (plan.draws_pictures()) context = plan.OpenBackend();
+      context_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (const std::runtime_error& e) {
       std::cerr << "totalsim run: error: render.backend " << scenarios::RenderBackendName(plan.backend)
                 << ": " << e.what() << " (or use --no-render)\n";
       return kExitUsage;
     }
     renderer.emplace(plan);
+    if (context) renderer->AdoptContext(std::move(context), context_s);
     options.observers.push_back(&*renderer);
   }
 
@@ -145,7 +150,7 @@ int Run(const RunArgs& args) {
         return signals.ExitStatus();
       }
       AssembleVideo(std::filesystem::path(args.out_dir) / "frames", 1.0 / plan.frames_every_s,
-                    args.video);
+                    args.video, RunPictures::FramePattern(plan.view));
     }
   } catch (const RunInterrupted& e) {
     std::cerr << "totalsim run: " << e.what() << " by " << signals.signal_name()
@@ -186,8 +191,13 @@ int Run(const RunArgs& args) {
     std::printf("  wrote %s\n", args.out_dir.c_str());
     if (renderer && renderer->pictures() && !renderer->pictures()->written().empty()) {
       const RunPictures& pictures = *renderer->pictures();
-      std::printf("  drew %zu picture(s) in %.0f ms\n", pictures.written().size(),
-                  1e3 * pictures.render_wall_s());
+      const RunPictures::Times& t = pictures.times();
+      std::printf("  drew %zu picture(s) in %.0f ms (GL context %.0f ms, renderer %.0f ms, "
+                  "drawing %.0f ms of which the first picture %.0f ms, PNG %.0f ms; error plot "
+                  "%.0f ms)\n",
+                  pictures.written().size(), 1e3 * t.total_s(), 1e3 * t.context_s,
+                  1e3 * t.renderer_s, 1e3 * t.draw_s, 1e3 * t.first_draw_s, 1e3 * t.png_s,
+                  1e3 * t.error_plot_s);
     }
   }
   if (!FlushStdout("run")) return kExitUsage;
@@ -227,7 +237,8 @@ Command AddRunCommand(CLI::App& root) {
       ->excludes(progress);
   const auto no_render = app.add_flag(
       "--no-render", args->no_render,
-      "Draw no pictures (the render: section's snapshots and frames); the run is the same");
+      "Draw no pictures (the render: section's snapshots and frames, error.png); the run is "
+      "the same");
   app.add_flag("--frames", args->frames,
                "Also write DIR/frames/frame_00000.png ... (see --fps)")
       ->excludes(no_render);

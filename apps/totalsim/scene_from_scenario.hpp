@@ -8,7 +8,7 @@
 namespace totalsim::render {
 
 /// The static scene of a scenario: its arena (walls, obstacles), beacons and robot shape.
-/// The turret, which the physics does not model, keeps RobotGeometry's defaults.
+/// The turret, which the physics does not model, keeps RobotAppearance's defaults.
 inline SceneDescription SceneFromScenario(const scenarios::Scenario& scenario) {
   SceneDescription scene;
   scene.arena = scenario.arena;

@@ -76,12 +76,17 @@ TEST_F(RenderCliTest, RunWritesSnapshotsOfTheConfiguredSize) {
   const fs::path out = dir_ / "run";
   const CliResult r = RunShort(out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Pngs(out),
-            (std::vector<std::string>{"snapshot_001.000s.png", "snapshot_002.000s.png"}));
+  EXPECT_EQ(Pngs(out), (std::vector<std::string>{"error.png", "snapshot_001.000s.png",
+                                                  "snapshot_002.000s.png"}));
   for (const std::string& name : Pngs(out)) {
+    if (name == "error.png") continue;  // its own size (render/error_plot.hpp)
     EXPECT_EQ(PngSize(out / name), std::make_pair(320, 240)) << name;
   }
   EXPECT_TRUE(fs::is_regular_file(out / "scenario.yaml"));
+  const auto summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_NE(std::find(summary["files"].begin(), summary["files"].end(), "error.png"),
+            summary["files"].end())
+      << "the error plot is one of the run's files";
 }
 
 TEST_F(RenderCliTest, RenderingDoesNotChangeTheRun) {
@@ -117,9 +122,12 @@ TEST_F(RenderCliTest, RenderDrawsAgainFromTheRunFiles) {
       Cli({"render", run.string(), "--out", out.string(), "--size", "320x240", "--view", "both"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Pngs(out), (std::vector<std::string>{
-                           "snapshot_001.000s_perspective.png", "snapshot_001.000s_top.png",
-                           "snapshot_002.000s_perspective.png", "snapshot_002.000s_top.png"}));
+                           "error.png", "snapshot_001.000s.png",
+                           "snapshot_001.000s_perspective.png", "snapshot_002.000s.png",
+                           "snapshot_002.000s_perspective.png"}))
+      << "the top view keeps its name, the perspective view has a suffix";
   for (const std::string& name : Pngs(out)) {
+    if (name == "error.png") continue;
     EXPECT_EQ(PngSize(out / name), std::make_pair(320, 240)) << name;
   }
   // Drawn from the same samples, a top view drawn again is the live snapshot, byte for byte.
@@ -308,7 +316,12 @@ TEST_F(RenderChecksTest, NonFinitePosesAreRefusedNamingLineAndColumn) {
 
 TEST_F(RenderChecksTest, AChangedOrForeignTrajectoryIsRefused) {
   std::vector<std::string> changed = rows_;
-  changed[30].back() = changed[30].back() == '1' ? '2' : '1';  // ticks_right, same length
+  // The last digit of ticks_right (column 12), same length.
+  std::string& row = changed[30];
+  std::size_t end = 0;
+  for (int k = 0; k < 12; ++k) end = row.find(',', end) + 1;
+  char& digit = row[end - 2];
+  digit = digit == '1' ? '2' : '1';
   const CliResult r = RenderWith(Join(changed));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("trajectory.csv: content hash 0x"));

@@ -170,7 +170,8 @@ TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
   // scenario.yaml and the default render: snapshot at the end (render_cli_test covers them).
   EXPECT_EQ(names,
             (std::set<std::string>{"trajectory.csv", "true.tum", "estimate.tum", "odometry.tum",
-                                   "summary.json", "scenario.yaml", "snapshot_002.000s.png"}))
+                                   "summary.json", "scenario.yaml", "snapshot_002.000s.png",
+                                   "error.png"}))
       << "and no temporary file left behind";
 
   std::ifstream csv(out / "trajectory.csv");
@@ -178,13 +179,14 @@ TEST_F(RunCliTest, WritesEveryFileWithExactColumnsAndRowCount) {
   std::getline(csv, line);
   EXPECT_EQ(line,
             "t,x_true,y_true,theta_true,x_est,y_est,theta_est,x_odom,y_odom,theta_odom,ticks_left,"
-            "ticks_right,inv_abs_d,fix_accepted")
+            "ticks_right,inv_abs_d,fix_accepted,beam_rad,beam_range_m,fixes_accepted,"
+            "fixes_rejected,rejected_x_m,rejected_y_m")
       << "the standard columns, then the closed loop's (square_loop has a sensor)";
   int rows = 0;
   double last_t = -1.0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 19) << line;
     last_t = std::stod(line.substr(0, line.find(',')));
   }
   EXPECT_EQ(rows, 2 * 100 + 1) << "duration_s * sample_hz rows, plus one at t = 0";
@@ -435,13 +437,13 @@ TEST_F(RunCliTest, AShortRunIntoALongRunsDirectoryLeavesOnlyItsOwnFilesAndTheUse
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(out)) names.insert(e.path().filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"estimate.tum", "notes.txt", "odometry.tum",
-                                          "scenario.yaml", "snapshot_001.000s.png",
+  EXPECT_EQ(names, (std::set<std::string>{"error.png", "estimate.tum", "notes.txt",
+                                          "odometry.tum", "scenario.yaml", "snapshot_001.000s.png",
                                           "snapshot_003.000s.png", "summary.json",
                                           "trajectory.csv", "true.tum"}));
   EXPECT_EQ(ReadFile(out / "notes.txt"), "my notes");
   const auto summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
-  EXPECT_EQ(summary["files"].size(), 8u);
+  EXPECT_EQ(summary["files"].size(), 9u);
 }
 
 // Issue 12, item 6: -q keeps a verdict against the run and its reasons.

@@ -143,9 +143,15 @@ TEST_F(ClosedLoopRunTest, EstimateColumnsAndSummaryComeFromTheLocalizer) {
   std::getline(csv, header);
   std::getline(csv, first);
   while (std::getline(csv, line)) last = line;
-  EXPECT_THAT(header, ::testing::EndsWith(",ticks_right,inv_abs_d,fix_accepted"));
-  EXPECT_THAT(first, ::testing::EndsWith(",nan,0")) << "no fix at t = 0";
-  EXPECT_THAT(last, ::testing::EndsWith(",1")) << "the latest fix at the end was fused";
+  // Column k (0-based) of a row; the closed loop's columns follow the standard twelve.
+  const auto field = [](const std::string& row, int k) {
+    std::size_t at = 0;
+    for (int i = 0; i < k; ++i) at = row.find(',', at) + 1;
+    return row.substr(at, row.find(',', at) - at);
+  };
+  EXPECT_THAT(header, ::testing::HasSubstr(",ticks_right,inv_abs_d,fix_accepted,"));
+  EXPECT_EQ(field(first, 12) + "," + field(first, 13), "nan,0") << "no fix at t = 0";
+  EXPECT_EQ(field(last, 13), "1") << "the latest fix at the end was fused";
 }
 
 TEST_F(ClosedLoopRunTest, FusionModeNamesTheEstimateSource) {

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -15,6 +18,7 @@
 #include "cli_support.hpp"
 #include "scenarios/runner.hpp"
 #include "scenarios/scenario_loader.hpp"
+#include "scenarios/trajectory_columns.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -210,6 +214,58 @@ TEST(RunOutputTest, RunnerReportsProgressThroughTheInterface) {
   EXPECT_EQ(recorder.calls, 1) << "after the first step, then every 256 steps of 200";
   EXPECT_TRUE(recorder.completed);
   EXPECT_NEAR(recorder.last_t_s, 0.2, 1e-9);
+}
+
+}  // namespace
+}  // namespace totalsim::scenarios
+
+namespace totalsim::scenarios {
+namespace {
+
+TEST(TrajectoryColumnsTest, TheTableStartsWithTheStandardColumnsThenTheSensorOnes) {
+  const auto table = TrajectoryColumnTable();
+  std::size_t k = 0;
+  for (const char* name : kTrajectoryColumns) EXPECT_STREQ(table[k++].name, name);
+  for (const char* name : kSensorColumns) EXPECT_STREQ(table[k++].name, name);
+  EXPECT_EQ(k, table.size());
+  EXPECT_STREQ(kSensorColumns[0], "inv_abs_d") << "the columns that existed first stay first";
+  EXPECT_STREQ(kSensorColumns[1], "fix_accepted");
+  EXPECT_EQ(FindTrajectoryColumn("beam_range_m"), &table[15]);
+  EXPECT_EQ(FindTrajectoryColumn("no_such_column"), nullptr);
+}
+
+TEST(TrajectoryColumnsTest, ARecordWrittenAndReadBackIsTheSameBits) {
+  TrajectoryRecord written;
+  written.t_s = 0.1 + 0.2;
+  written.X_WB_true = Pose2{{1.0 / 3.0, -2.0 / 7.0}, 3.0};
+  written.X_WB_est = Pose2{{1e-300, 5e300}, -3.1415926};
+  written.X_WB_odom = Pose2{{-0.0, 123456.789}, 1e-17};
+  written.ticks_left = -9007199254740991.0;  // -(2^53 - 1): the largest exact integer
+  written.ticks_right = 42.0;
+  std::string text;
+  AppendStandardColumns(text, written);
+  EXPECT_EQ(std::count(text.begin(), text.end(), ','), 11);
+  EXPECT_EQ(text.substr(text.rfind(',', text.size() - 4)), ",-9007199254740991,42");
+  TrajectoryRecord read;
+  std::size_t start = 0;
+  for (const TrajectoryColumn& column : TrajectoryColumnTable().first(12)) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    column.set(read, std::stod(text.substr(start, comma - start)));
+    start = comma + 1;
+  }
+  for (const TrajectoryColumn& column : TrajectoryColumnTable().first(12)) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(column.get(read)),
+              std::bit_cast<std::uint64_t>(column.get(written)))
+        << column.name;
+  }
+}
+
+TEST(TrajectoryColumnsTest, TheErrorPlotIsARunFileKind) {
+  EXPECT_TRUE(IsRunFileKind(kErrorPlotFile));
+  EXPECT_TRUE(IsRunFileKind("snapshot_060.000s_perspective.png"));
+  EXPECT_TRUE(IsRunFileKind("frames/frame_00001_perspective.png"));
+  EXPECT_FALSE(IsRunFileKind("error.png.bak"));
+  EXPECT_FALSE(IsRunFileKind("errors.png"));
 }
 
 }  // namespace

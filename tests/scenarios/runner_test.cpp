@@ -18,6 +18,7 @@
 #include "scenarios/run_output.hpp"
 #include "scenarios/scenario_loader.hpp"
 #include "scenarios/seeds.hpp"
+#include "scenarios/trajectory_columns.hpp"
 
 namespace totalsim::scenarios {
 namespace {
@@ -432,6 +433,46 @@ TEST(RunOutputTest, NumbersRoundTrip) {
   std::string text;
   AppendNumber(text, std::int64_t{-9007199254740993});
   EXPECT_EQ(text, "-9007199254740993");
+}
+
+}  // namespace
+}  // namespace totalsim::scenarios
+
+namespace totalsim::scenarios {
+namespace {
+
+/// Records what a later observer sees of the extra columns: their names and, per sample, the
+/// values of the observers before it.
+class ColumnProbe : public RunObserver {
+ public:
+  void OnStart(RunState& state) override { names = state.extra_columns; }
+  void OnSample(const RunState&, std::vector<double>& values) override {
+    before = values.size();
+    last = values;
+  }
+  std::vector<std::string> names;
+  std::size_t before = 0;
+  std::vector<double> last;
+};
+
+TEST(RunnerColumnsTest, AnObserverSeesTheNamesAndValuesOfTheColumnsBeforeIt) {
+  Scenario s = LoadScenarioFile(fs::path(TOTALSIM_SOURCE_DIR) / "scenarios/square_loop.yaml");
+  s.duration_s = 1.0;
+  s.expect = {};
+  ColumnProbe probe;
+  RunOptions options;  // no out_dir: the names are set all the same
+  options.observers = {&probe};
+  RunScenario(s, options);
+  EXPECT_EQ(probe.names, std::vector<std::string>(std::begin(kSensorColumns),
+                                                  std::end(kSensorColumns)));
+  ASSERT_EQ(probe.before, probe.names.size());
+  // beam_rad in [0, 2 pi), beam_range_m within the sensor's range; counters are counts.
+  EXPECT_GE(probe.last[2], 0.0);
+  EXPECT_LT(probe.last[2], kTwoPi);
+  EXPECT_GT(probe.last[3], 0.0);
+  EXPECT_LE(probe.last[3], s.sensor->max_range_m);
+  EXPECT_GT(probe.last[4], 0.0) << "fixes were accepted in 1 s";
+  EXPECT_EQ(probe.last[4], std::floor(probe.last[4]));
 }
 
 }  // namespace

@@ -564,3 +564,40 @@ TEST_F(BeaconSensorTest, RejectsBadInput) {
 
 }  // namespace
 }  // namespace totalsim::sensor
+
+namespace totalsim::sensor {
+namespace {
+
+// The beam overlay: the last ray's angle and the distance to its first hit, against the
+// closed form of a ray meeting a circle.
+TEST(BeaconSensorSceneTest, TheLastRayReportsTheDistanceToItsFirstHit) {
+  std::vector<BeaconConfig> beacons = sim::testing::ThreeBeacons();
+  beacons.push_back({});
+  beacons.back().id = 1;
+  beacons.back().p_W = Eigen::Vector2d(3.0, 0.0);
+  beacons.back().radius_m = 0.1;
+  const sim::World world(sim::PhysicsParams{}, sim::testing::LargeArena(), beacons);
+  BeaconSensor sensor(Exact(), 1);
+  EXPECT_EQ(sensor.last_ray_range_m(), sensor.params().max_range_m) << "before any ray";
+  const Pose2 X_WB{Eigen::Vector2d(0.0, 0.0), 0.0};
+  const Eigen::Vector2d T = sensor.TurretPosition(X_WB).head<2>();
+  const Eigen::Vector2d c(3.0, 0.0);
+  int on_beacon = 0;
+  for (int k = 0; k <= 300; ++k) {
+    sensor.Update(world, k * kStepS, X_WB);
+    const double psi = sensor.last_ray_angle_rad();
+    ASSERT_GE(psi, 0.0);
+    ASSERT_LT(psi, kTwoPi);
+    const Eigen::Vector2d u(std::cos(psi), std::sin(psi));
+    const double along = (c - T).dot(u);
+    const double perp2 = (c - T).squaredNorm() - along * along;
+    if (along <= 0.0 || perp2 >= 0.1 * 0.1 * 0.99) continue;  // misses the beacon (or grazes)
+    ++on_beacon;
+    EXPECT_NEAR(sensor.last_ray_range_m(), along - std::sqrt(0.1 * 0.1 - perp2), 1e-6)
+        << "psi " << psi;
+  }
+  EXPECT_GE(on_beacon, 2) << "the last ray of a step pointed at the beacon in 3 revolutions";
+}
+
+}  // namespace
+}  // namespace totalsim::sensor
