@@ -3,3 +3,9 @@ file(GLOB _localization_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 totalsim_component(totalsim_localization
   SOURCES ${_localization_sources}
   DEPS totalsim_core Eigen3::Eigen)
+# The error map's per-trial loops (position error, the B1 heading through an inline atan2)
+# vectorize only when sqrt needs no errno and a guarded division may be computed on both sides
+# of a select. Neither flag changes a result (NaN and infinities keep their meaning): the maps
+# stay bit-identical, about 3x faster in that loop.
+set_source_files_properties(error_map.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math")

@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
+#include "core/parallel_for.hpp"
 #include "core/validation.hpp"
 
 namespace totalsim::localization {
@@ -366,47 +365,38 @@ ErrorMap ComputeErrorMap(const ErrorMapOptions& options, const ErrorMapProgress&
   const MapContext context(map.options);
 
   const std::size_t total = map.cells.size();
-  std::atomic<std::size_t> next_row{0};
   std::atomic<std::size_t> points_done{0};
-  // Rows are the unit of work; each cell depends only on (seed, its index), so neither the
-  // thread count nor the order of the rows changes a single bit of the result. Progress is
-  // counted every kProgressCells cells, not per row: a row of 4001 points at 1e6 trials is
-  // 4e9 triangulations, and a job must say early how long it will take.
+  // Rows are the unit of work (core/parallel_for.hpp); each cell depends only on (seed, its
+  // index), so neither the thread count nor the order of the rows changes a single bit of the
+  // result. Progress is counted every kProgressCells cells, not per row: a row of 4001 points
+  // at 1e6 trials is 4e9 triangulations, and a job must say early how long it will take.
   constexpr std::size_t kProgressCells = 16;
-  auto work = [&](const std::function<void()>& after_cells) {
-    Scratch scratch(static_cast<std::size_t>(options.trials));
-    for (std::size_t j = next_row.fetch_add(1); j < map.ny; j = next_row.fetch_add(1)) {
-      const double y = options.grid.y(j);
-      std::size_t uncounted = 0;
-      for (std::size_t i = 0; i < map.nx; ++i) {
-        const std::size_t index = j * map.nx + i;
-        map.cells[index] = Evaluate(context, Eigen::Vector2d(options.grid.x(i), y), index, scratch);
-        if (++uncounted == kProgressCells || i + 1 == map.nx) {
-          points_done.fetch_add(uncounted, std::memory_order_relaxed);
-          uncounted = 0;
-          if (after_cells) after_cells();
+  const unsigned threads =
+      static_cast<unsigned>(std::min<std::size_t>(ResolveThreadCount(options.threads), map.ny));
+  std::vector<Scratch> scratch;
+  scratch.reserve(threads);
+  for (unsigned k = 0; k < threads; ++k) scratch.emplace_back(static_cast<std::size_t>(options.trials));
+  ParallelForOptions parallel;
+  parallel.threads = static_cast<int>(threads);
+  if (progress) {
+    parallel.tick = [&] { progress(points_done.load(std::memory_order_relaxed), total); };
+  }
+  ParallelFor(
+      map.ny,
+      [&](std::size_t j, unsigned worker) {
+        const double y = options.grid.y(j);
+        std::size_t uncounted = 0;
+        for (std::size_t i = 0; i < map.nx; ++i) {
+          const std::size_t index = j * map.nx + i;
+          map.cells[index] =
+              Evaluate(context, Eigen::Vector2d(options.grid.x(i), y), index, scratch[worker]);
+          if (++uncounted == kProgressCells || i + 1 == map.nx) {
+            points_done.fetch_add(uncounted, std::memory_order_relaxed);
+            uncounted = 0;
+          }
         }
-      }
-    }
-  };
-
-  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads)
-                                         : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, map.ny));
-  std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
-  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work, std::function<void()>{});
-
-  // The calling thread works too, and is the only one that reports progress.
-  auto last_report = std::chrono::steady_clock::now();
-  work([&] {
-    if (!progress) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_report < std::chrono::milliseconds(100)) return;
-    last_report = now;
-    progress(points_done.load(std::memory_order_relaxed), total);
-  });
-  for (std::thread& thread : pool) thread.join();
+      },
+      parallel);
   if (progress) progress(total, total);
   return map;
 }
@@ -484,18 +474,28 @@ std::vector<double> HistogramEqualize(std::span<const double> values) {
   return out;
 }
 
-double FiniteQuantile(std::span<const double> values, double q) {
+std::vector<double> FiniteQuantiles(std::span<const double> values,
+                                    std::span<const double> qs) {
   std::vector<double> finite;
+  finite.reserve(values.size());
   for (const double v : values) {
     if (std::isfinite(v)) finite.push_back(v);
   }
-  if (finite.empty()) return kNaN;
+  std::vector<double> out(qs.size(), kNaN);
+  if (finite.empty()) return out;
   std::sort(finite.begin(), finite.end());
-  const double position = std::clamp(q, 0.0, 1.0) * static_cast<double>(finite.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(position));
-  const std::size_t hi = std::min(lo + 1, finite.size() - 1);
-  const double frac = position - static_cast<double>(lo);
-  return finite[lo] + frac * (finite[hi] - finite[lo]);
+  for (std::size_t k = 0; k < qs.size(); ++k) {
+    const double position = std::clamp(qs[k], 0.0, 1.0) * static_cast<double>(finite.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(position));
+    const std::size_t hi = std::min(lo + 1, finite.size() - 1);
+    const double frac = position - static_cast<double>(lo);
+    out[k] = finite[lo] + frac * (finite[hi] - finite[lo]);
+  }
+  return out;
+}
+
+double FiniteQuantile(std::span<const double> values, double q) {
+  return FiniteQuantiles(values, std::span<const double>(&q, 1))[0];
 }
 
 }  // namespace totalsim::localization

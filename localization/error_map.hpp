@@ -5,7 +5,7 @@
 /// At every grid point p the robot stands at pose (p, heading 0). Its exact bearings get a
 /// fresh noise draw in each of `trials` repetitions, each noisy triplet goes through
 /// TotalSolver::SolveBatch, and the point keeps the statistics of the errors (ErrorStats).
-/// Pure library on Eigen: no I/O; threads only for the grid split (std::thread).
+/// Pure library on Eigen: no I/O; threads only for the grid split (core/parallel_for.hpp).
 ///
 /// Random numbers (see ComputeErrorMap): bit-reproducible for a given seed, independent of the
 /// thread count and of the order in which the points are visited.
@@ -174,5 +174,8 @@ std::vector<double> HistogramEqualize(std::span<const double> values);
 
 /// The q-quantile (q in [0, 1], linear interpolation) of the finite values; NaN if none.
 double FiniteQuantile(std::span<const double> values, double q);
+
+/// FiniteQuantile for each q of qs, sorting the values once; the same numbers.
+std::vector<double> FiniteQuantiles(std::span<const double> values, std::span<const double> qs);
 
 }  // namespace totalsim::localization

@@ -7,16 +7,14 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <random>
 #include <set>
-#include <thread>
 
 #include "localization/error_map.hpp"
 #include "localization/layout_quality.hpp"
+#include "core/parallel_for.hpp"
 #include "core/validation.hpp"
 #include "scenarios/closed_loop.hpp"
 #include "scenarios/feasibility.hpp"
@@ -73,38 +71,14 @@ std::vector<double> CellCentres(double lo, double hi, double step) {
   return out;
 }
 
-/// Runs task(i) for i in [0, n) on `threads` threads; the calling thread calls tick() about
-/// every 0.1 s meanwhile and once at the end.
-void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& task,
+/// Runs task(i) for i in [0, n) on `threads` threads through the project's pool; tick() runs
+/// on the calling thread about every 0.1 s meanwhile and once at the end.
+void RunParallel(std::size_t n, int threads, const std::function<void(std::size_t)>& task,
                  const std::function<void()>& tick) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::mutex mutex;
-  std::condition_variable finished;
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      task(i);
-      if (++done == n) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        finished.notify_all();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const std::size_t count =
-      std::min<std::size_t>(n, static_cast<std::size_t>(std::max(threads, 1)));
-  for (std::size_t t = 0; t < count; ++t) pool.emplace_back(worker);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (done.load() < n) {
-      finished.wait_for(lock, std::chrono::milliseconds(100));
-      lock.unlock();
-      if (tick) tick();
-      lock.lock();
-    }
-  }
-  for (std::thread& t : pool) t.join();
-  if (tick) tick();
+  ParallelForOptions options;
+  options.threads = std::max(threads, 1);
+  options.tick = tick;
+  totalsim::ParallelFor(n, [&task](std::size_t i, unsigned) { task(i); }, options);
 }
 
 }  // namespace
@@ -452,9 +426,7 @@ PlaceResult OptimizePlacement(const PlacementProblem& problem, const PlaceOption
   RequireInRange("max_time_s", options.max_time_s, 0.0, 1e6, /*lo_open=*/true);
   RequireInRange("threads", options.threads, 0.0, 256.0);
   const Clock::time_point t0 = Clock::now();
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(ResolveThreadCount(options.threads));
   Search search{problem, options,
                 t0 + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(options.max_time_s))};
@@ -476,7 +448,7 @@ PlaceResult OptimizePlacement(const PlacementProblem& problem, const PlaceOption
   }
   std::vector<double> global_values(1 + samples, kNaN);
   std::vector<char> global_done(1 + samples, 0);
-  ParallelFor(
+  RunParallel(
       1 + samples, threads,
       [&](std::size_t i) {
         if (i > 0 && search.ShouldStop()) return;
@@ -516,7 +488,7 @@ PlaceResult OptimizePlacement(const PlacementProblem& problem, const PlaceOption
           static_cast<int>(remaining / c + (static_cast<std::int64_t>(r) < remaining % c ? 1 : 0));
       runs.push_back(std::move(run));
     }
-    ParallelFor(
+    RunParallel(
         count, threads, [&](std::size_t r) { Refine(runs[first + r]); }, tick);
     for (std::size_t r = first; r < runs.size(); ++r) {
       remaining -= static_cast<std::int64_t>(runs[r].values.size());

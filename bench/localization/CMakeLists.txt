@@ -13,3 +13,11 @@ target_link_libraries(bench_total PRIVATE totalsim_localization benchmark::bench
 # Heading estimators under bearing noise: decides the default of TotalOptions::heading.
 add_executable(heading_study heading_study.cpp)
 target_link_libraries(heading_study PRIVATE totalsim_localization totalsim_warnings)
+
+# The speed yardstick of `totalsim errormap` (its defaults' 161.6 M triangulations, on one
+# thread, through the C transcription above): time it against the command as a whole process.
+add_executable(errormap_c_reference errormap_c_reference.c
+                                    $<TARGET_OBJECTS:totalsim_total_c_reference>)
+set_source_files_properties(errormap_c_reference.c PROPERTIES COMPILE_OPTIONS -O2)
+target_compile_options(errormap_c_reference PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(errormap_c_reference PRIVATE m)

@@ -78,8 +78,19 @@ class ErrormapCliTest : public ::testing::Test {
     EXPECT_TRUE(fs::exists(out / "report.md"));
     EXPECT_TRUE(fs::exists(out / "report.json"));
     EXPECT_THAT(ReadFile(out / "report.json"), HasSubstr("\"spearman_inv_abs_d_pos_std\""));
-    for (const auto& entry : fs::directory_iterator(out)) {
-      EXPECT_FALSE(entry.path().filename().string().ends_with(".tmp")) << entry.path();
+    // Strict JSON (no nan): a number that is not finite is null.
+    const nlohmann::json report = nlohmann::json::parse(ReadFile(out / "report.json"));
+    ASSERT_EQ(report["cases"].size(), kCases.size());
+    for (const nlohmann::json& c : report["cases"]) {
+      EXPECT_TRUE(c["median_pos_std_m"].is_number()) << c.dump();
+    }
+    for (const char* sub : {"", "gnuplot"}) {
+      if (!fs::exists(out / sub)) continue;
+      for (const auto& entry : fs::directory_iterator(out / sub)) {
+        // No temporary (".NAME.tmp-PID") is left behind.
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos)
+            << entry.path();
+      }
     }
   }
 
@@ -140,6 +151,11 @@ TEST_F(ErrormapCliTest, EncoderAndCustomBeaconsNameTheirFiles) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_TRUE(fs::exists(out / "custom1_ticks4096.csv"));
   EXPECT_TRUE(fs::exists(out / "config1_ticks4096.csv"));
+  // Quantized noise has no sigma: null in report.json, never a bare nan.
+  const nlohmann::json quantized = nlohmann::json::parse(ReadFile(out / "report.json"));
+  ASSERT_EQ(quantized["cases"].size(), 2u);
+  EXPECT_TRUE(quantized["cases"][0]["sigma_deg"].is_null());
+  EXPECT_EQ(quantized["cases"][0]["noise"], "quantized");
   const CliResult both =
       Run({"--out", out.string(), "--step", "0.5", "--trials", "20", "--no-plots", "--beacons",
            "config2", "--sigma-deg", "0.05", "--encoder-ticks", "4096"});
