@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/picture_overlays.hpp"
 #include "core/robot_geometry.hpp"
 #include "core/world_description.hpp"
 
@@ -63,25 +64,12 @@ enum class View {
   kPerspective,  ///< 3-D overview with Lambert shading
 };
 
-/// Optional parts of the picture.
-struct Overlays {
-  bool grid = true;            ///< 1 m major and 0.1 m minor lines on the arena floor
-  bool legend = true;          ///< the side panel's legend (text lines are always shown)
-  bool beacon_labels = true;   ///< id next to each beacon
-  bool critic_circle = true;   ///< circle through the first three beacons (ToTal's singularity)
-  bool sensor_ray = true;      ///< FrameState::sensor_ray
-  bool rejected_fixes = true;  ///< FrameState::rejected_W
-  bool scale_bar = true;       ///< in the panel; in perspective it holds at the arena centre
-  bool axis_labels = true;     ///< metre numbers along the arena edges (perspective: the
-                               ///< two nearer edges)
-};
-
 /// How to draw a frame.
 struct RenderOptions {
   int width = 1280;  ///< output width (px); [16, 8192]
   int height = 960;  ///< output height (px); [16, 8192]
   View view = View::kTop;
-  Overlays overlays;
+  PictureOverlays overlays;  ///< core/picture_overlays.hpp
   bool side_panel = true;  ///< title, time, text lines and legend in a panel: beside the
                            ///< plot when width >= height, below it for taller pictures
   bool analytic_antialiasing = true;  ///< top view: anti-alias flat outlines with one-pixel

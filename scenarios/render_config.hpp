@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/picture_overlays.hpp"
 #include "core/validation.hpp"
 
 namespace totalsim::scenarios {
@@ -16,7 +17,7 @@ namespace totalsim::scenarios {
 /// The camera(s) of each picture.
 enum class RenderView {
   kTop,          ///< orthographic, straight down (file snapshot_T.png)
-  kPerspective,  ///< 3-D overview (file snapshot_T.png)
+  kPerspective,  ///< 3-D overview (file snapshot_T_perspective.png)
   kBoth,         ///< one of each (files snapshot_T_top.png and snapshot_T_perspective.png)
 };
 
@@ -25,21 +26,6 @@ enum class RenderBackend {
   kAuto,    ///< the first that works: OSMesa, then EGL
   kOsmesa,  ///< Mesa's off-screen library
   kEgl,     ///< EGL without a surface: a GPU's EGL device, else Mesa's surfaceless platform
-};
-
-/// Optional parts of the picture; YAML `overlays:` lists the ones to draw (all by default).
-struct RenderOverlays {
-  bool grid = true;            ///< 1 m / 0.1 m floor grid
-  bool legend = true;          ///< legend in the side panel
-  bool beacon_labels = true;   ///< beacon ids
-  bool critic_circle = true;   ///< circle through the first three beacons
-  /// The sensor's current ray and the fixes the localizer rejected (when a sensor runs). Off by
-  /// default: trajectory.csv does not carry them, so `totalsim render` could not redraw a
-  /// snapshot that shows them byte for byte.
-  bool sensor_ray = false;
-  bool rejected_fixes = false;
-  bool scale_bar = true;       ///< top view only
-  bool axis_labels = true;     ///< metre labels on the grid, top view only
 };
 
 struct RenderConfig {
@@ -56,7 +42,7 @@ struct RenderConfig {
   int width = 1280;  ///< picture width (px); [16, 8192]
   int height = 960;  ///< picture height (px); [16, 8192]
   RenderView view = RenderView::kTop;
-  RenderOverlays overlays;
+  PictureOverlays overlays;  ///< YAML `overlays:` lists the ones to draw (all by default)
   RenderBackend backend = RenderBackend::kAuto;
 
   /// Checks every field; the error names it, e.g. "width: 0 is out of range [16, 8192]".

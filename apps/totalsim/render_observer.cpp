@@ -31,15 +31,7 @@ render::RenderOptions ToOptions(const PicturePlan& plan, render::View view) {
   o.width = plan.width;
   o.height = plan.height;
   o.view = view;
-  const scenarios::RenderOverlays& in = plan.overlays;
-  o.overlays.grid = in.grid;
-  o.overlays.legend = in.legend;
-  o.overlays.beacon_labels = in.beacon_labels;
-  o.overlays.critic_circle = in.critic_circle;
-  o.overlays.sensor_ray = in.sensor_ray;
-  o.overlays.rejected_fixes = in.rejected_fixes;
-  o.overlays.scale_bar = in.scale_bar;
-  o.overlays.axis_labels = in.axis_labels;
+  o.overlays = plan.overlays;
   return o;
 }
 
@@ -242,8 +234,11 @@ void RunPictures::WriteErrorPlot() {
 void RunPictures::Snapshot(double label_t_s) {
   using scenarios::RenderView;
   if (!names_.insert(SnapshotName(label_t_s, "")).second) return;
-  if (plan_.view == RenderView::kTop || plan_.view == RenderView::kBoth) {
+  // view both keeps its documented names, snapshot_<T>s_top.png beside _perspective.png.
+  if (plan_.view == RenderView::kTop) {
     Draw(render::View::kTop, plan_.out_dir / SnapshotName(label_t_s, ""));
+  } else if (plan_.view == RenderView::kBoth) {
+    Draw(render::View::kTop, plan_.out_dir / SnapshotName(label_t_s, "_top"));
   }
   if (plan_.view == RenderView::kPerspective || plan_.view == RenderView::kBoth) {
     Draw(render::View::kPerspective,

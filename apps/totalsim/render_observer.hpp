@@ -10,6 +10,7 @@
 ///                                    (snapshot_030.000s.png);
 ///   snapshot_<T>s_perspective.png    the perspective view (view perspective or both): a top
 ///                                    view is never replaced by another view;
+///   snapshot_<T>s_top.png            the top view of view both (its names since it exists);
 ///   frames/frame_NNNNN.png           the frame sequence, numbered from 00000 at t = 0
 ///                                    (frames/frame_NNNNN_perspective.png in perspective);
 ///   error.png                        the error plot (render/error_plot.hpp), at Finish().
@@ -44,7 +45,7 @@ struct PicturePlan {
   int width = 1280;                 ///< (px)
   int height = 960;                 ///< (px)
   scenarios::RenderView view = scenarios::RenderView::kTop;
-  scenarios::RenderOverlays overlays;
+  PictureOverlays overlays;
   scenarios::RenderBackend backend = scenarios::RenderBackend::kAuto;
   bool error_plot = true;  ///< out_dir/error.png at Finish(): width px wide (>= 320), 3:2
 

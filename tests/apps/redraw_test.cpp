@@ -90,6 +90,10 @@ TEST(RedrawTest, APerspectiveViewNeverReplacesATopView) {
     EXPECT_EQ(ReadFile(run / "snapshot_004.000s.png"), top);
     ASSERT_TRUE(fs::is_regular_file(run / "snapshot_004.000s_perspective.png"));
     EXPECT_NE(ReadFile(run / "snapshot_004.000s_perspective.png"), top);
+    if (std::string(view) == "both") {
+      // view both names its top view snapshot_<T>s_top.png: the same picture as the run's.
+      EXPECT_EQ(ReadFile(run / "snapshot_004.000s_top.png"), top);
+    }
   }
   const auto summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
   const auto& files = summary["files"];

@@ -122,10 +122,10 @@ TEST_F(RenderCliTest, RenderDrawsAgainFromTheRunFiles) {
       Cli({"render", run.string(), "--out", out.string(), "--size", "320x240", "--view", "both"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Pngs(out), (std::vector<std::string>{
-                           "error.png", "snapshot_001.000s.png",
-                           "snapshot_001.000s_perspective.png", "snapshot_002.000s.png",
-                           "snapshot_002.000s_perspective.png"}))
-      << "the top view keeps its name, the perspective view has a suffix";
+                           "error.png", "snapshot_001.000s_perspective.png",
+                           "snapshot_001.000s_top.png", "snapshot_002.000s_perspective.png",
+                           "snapshot_002.000s_top.png"}))
+      << "view both: each view has its suffix, as it always had";
   for (const std::string& name : Pngs(out)) {
     if (name == "error.png") continue;
     EXPECT_EQ(PngSize(out / name), std::make_pair(320, 240)) << name;
