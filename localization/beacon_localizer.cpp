@@ -99,10 +99,10 @@ void LocalizerParams::Validate() const {
   RequireInRange("innovation_gate_chi2", innovation_gate_chi2, 0.0, 1e6, /*lo_open=*/true);
   // Up to pi: every sensor setting derives a smaller one (45 deg of noise, 1 encoder tick and
   // 8 rays per revolution give 1.99 rad), and a wider spread says nothing about a bearing.
-  RequireInRange("bearing_noise_std", bearing_noise_std, 0.0, kPi);
+  RequireInRange("bearing_noise_std_rad", bearing_noise_std_rad, 0.0, kPi);
   RequireInRange("bearing_reuse_inflation", bearing_reuse_inflation, 1.0, 100.0);
-  RequireInRange("fix_position_std_floor", fix_position_std_floor, 0.0, 1.0, /*lo_open=*/true);
-  RequireInRange("fix_heading_std_floor", fix_heading_std_floor, 0.0, 1.0, /*lo_open=*/true);
+  RequireInRange("fix_position_std_floor_m", fix_position_std_floor_m, 0.0, 1.0, /*lo_open=*/true);
+  RequireInRange("fix_heading_std_floor_rad", fix_heading_std_floor_rad, 0.0, 1.0, /*lo_open=*/true);
   RequireInRange("max_bearing_age_s", max_bearing_age_s, 0.0, 10.0, /*lo_open=*/true);
   try {
     odometry_noise.Validate();
@@ -112,8 +112,8 @@ void LocalizerParams::Validate() const {
   RequireFinite("initial_pose_W.x", initial_pose_W.p.x());
   RequireFinite("initial_pose_W.y", initial_pose_W.p.y());
   RequireFinite("initial_pose_W.theta", initial_pose_W.theta);
-  RequireInRange("initial_position_std", initial_position_std, 0.0, 100.0, /*lo_open=*/true);
-  RequireInRange("initial_heading_std", initial_heading_std, 0.0, 10.0, /*lo_open=*/true);
+  RequireInRange("initial_position_std_m", initial_position_std_m, 0.0, 100.0, /*lo_open=*/true);
+  RequireInRange("initial_heading_std_rad", initial_heading_std_rad, 0.0, 10.0, /*lo_open=*/true);
   RequireInRange("reinit_after_rejections", reinit_after_rejections, 0, 1000);
   RequireInRange("odometry_buffer_capacity", odometry_buffer_capacity, 2, 1 << 20);
 }
@@ -139,9 +139,9 @@ BeaconLocalizer::BeaconLocalizer(BeaconMap beacons, const LocalizerParams& param
     }
     latest_.push_back({id, p_W, false, 0.0, 0.0});
   }
-  const Eigen::Vector3d var0(params_.initial_position_std * params_.initial_position_std,
-                             params_.initial_position_std * params_.initial_position_std,
-                             params_.initial_heading_std * params_.initial_heading_std);
+  const Eigen::Vector3d var0(params_.initial_position_std_m * params_.initial_position_std_m,
+                             params_.initial_position_std_m * params_.initial_position_std_m,
+                             params_.initial_heading_std_rad * params_.initial_heading_std_rad);
   ekf_.Reset(params_.initial_pose_W, var0.asDiagonal());
   initialized_ = params_.initial_pose_known;
 }
@@ -233,7 +233,7 @@ FixRecord BeaconLocalizer::BuildFix(const std::array<std::size_t, 3>& slots) con
   Eigen::Vector3d extra_var;
   fix.phi_rad = CompensatedBearings(slots, fix.t_s, solver, &extra_var, &ok);
   fix.bearing_var_rad2 =
-      Eigen::Vector3d::Constant(params_.bearing_noise_std * params_.bearing_noise_std) + extra_var;
+      Eigen::Vector3d::Constant(params_.bearing_noise_std_rad * params_.bearing_noise_std_rad) + extra_var;
   fix.result = ok ? solver.Solve(fix.phi_rad) : TriangulationResult{};
   return fix;
 }
@@ -423,9 +423,9 @@ std::optional<FixRecord> BeaconLocalizer::AddDetection(const BeaconDetection& de
     const TotalSolver solver(BeaconTriplet{beacons_.at(best->beacon_ids[0]),
                                            beacons_.at(best->beacon_ids[1]),
                                            beacons_.at(best->beacon_ids[2])});
-    const Eigen::Vector3d floor(params_.fix_position_std_floor * params_.fix_position_std_floor,
-                                params_.fix_position_std_floor * params_.fix_position_std_floor,
-                                params_.fix_heading_std_floor * params_.fix_heading_std_floor);
+    const Eigen::Vector3d floor(params_.fix_position_std_floor_m * params_.fix_position_std_floor_m,
+                                params_.fix_position_std_floor_m * params_.fix_position_std_floor_m,
+                                params_.fix_heading_std_floor_rad * params_.fix_heading_std_floor_rad);
     // Eq. (31) to first order: R = J Sigma_phi J^T, Sigma_phi = inflation * diag(var_i).
     best->R = params_.bearing_reuse_inflation *
                   TotalFixCovariance(solver, best->phi_rad, best->bearing_var_rad2) +

@@ -68,7 +68,7 @@ struct LocalizerParams {
   double innovation_gate_chi2 = 16.27;
   /// Bearing noise standard deviation the filter assumes (rad): the sensor's angle noise std
   /// combined with its encoder quantization, sqrt(angle_noise_std^2 + step^2 / 12). [0, pi].
-  double bearing_noise_std = 1.745e-3;
+  double bearing_noise_std_rad = 1.745e-3;
   /// Factor on the bearing variance in the fix covariance (>= 1). Each new bearing makes one
   /// fix out of three bearings, so each bearing enters about three consecutive fixes; the EKF
   /// treats fixes as independent, and inflating by 3 keeps it from counting the same
@@ -77,9 +77,9 @@ struct LocalizerParams {
   /// Floor on the fix position standard deviation (m), added in quadrature to J Sigma J^T:
   /// keeps R positive definite (the ToTal Jacobian has rank 3 only off degeneracies) and
   /// covers unmodelled errors (map, compensation). (0, 1].
-  double fix_position_std_floor = 1e-3;
+  double fix_position_std_floor_m = 1e-3;
   /// Floor on the fix heading standard deviation (rad), as above. (0, 1].
-  double fix_heading_std_floor = 1e-3;
+  double fix_heading_std_floor_rad = 1e-3;
   /// Oldest bearing (s, relative to the newest one of a triplet) still used in a triplet.
   /// At 10 Hz a beacon is seen every 0.1 s; 0.25 s tolerates one missed detection. (0, 10].
   double max_bearing_age_s = 0.25;
@@ -99,9 +99,9 @@ struct LocalizerParams {
   /// X_WB at the first odometry sample (m, rad).
   Pose2 initial_pose_W;
   /// Initial position standard deviation, each axis (m). (0, 100].
-  double initial_position_std = 0.1;
+  double initial_position_std_m = 0.1;
   /// Initial heading standard deviation (rad). (0, 10].
-  double initial_heading_std = 0.1;
+  double initial_heading_std_rad = 0.1;
   /// Kidnapping recovery: the first fix that passes the status and 1/|D| gates but fails the
   /// innovation gate starts a second hypothesis (pose = fix, covariance = R, propagated by
   /// odometry); each further such fix that agrees with it (within the innovation gate) is
@@ -146,7 +146,7 @@ struct FixRecord {
   std::array<double, 3> detection_t_s{};
   /// Bearings as given to ToTal (rad, CCW): compensated to t_s when compensation is on.
   BearingTriplet phi_rad{};
-  /// Variance of each of those bearings (rad^2): bearing_noise_std^2 plus, when compensated,
+  /// Variance of each of those bearings (rad^2): bearing_noise_std_rad^2 plus, when compensated,
   /// the odometry noise model's uncertainty of the motion used to compensate it.
   Eigen::Vector3d bearing_var_rad2 = Eigen::Vector3d::Zero();
   /// The ToTal answer at t_s (pose X_WB, 1/|D|, status).

@@ -20,10 +20,10 @@ Eigen::Matrix3d TotalPoseJacobian(const TotalSolver& solver, const BearingTriple
                                   double step_rad = kTotalJacobianStepRad);
 
 /// First-order covariance of the ToTal pose for independent bearing noise of standard
-/// deviation bearing_noise_std (rad): J sigma^2 J^T (m^2, m rad, rad^2). It scales like
+/// deviation bearing_noise_std_rad: J sigma^2 J^T (m^2, m rad, rad^2). It scales like
 /// sigma / |D| in position, as eq. (31) states. NaN entries when the Jacobian has them.
 Eigen::Matrix3d TotalFixCovariance(const TotalSolver& solver, const BearingTriplet& phi,
-                                   double bearing_noise_std);
+                                   double bearing_noise_std_rad);
 
 /// The same with one variance per bearing (rad^2): J diag(bearing_var_rad2) J^T.
 Eigen::Matrix3d TotalFixCovariance(const TotalSolver& solver, const BearingTriplet& phi,

@@ -15,7 +15,7 @@ void RobotParams::Validate() const {
   RequireInRange("max_wheel_speed_rad_s", max_wheel_speed_rad_s, 0.0, 1000.0, /*lo_open=*/true);
   RequireInRange("max_wheel_accel_rad_s2", max_wheel_accel_rad_s2, 0.0, 1e6);
   RequireInRange("encoder_ticks_per_rev", encoder_ticks_per_rev, 1.0, 1e9);
-  RequireInRange("encoder_tick_noise_std", encoder_tick_noise_std, 0.0, 1e6);
+  RequireInRange("encoder_tick_noise_std_ticks", encoder_tick_noise_std_ticks, 0.0, 1e6);
   RequireInRange("odometry_wheel_variance_m2_per_m", odometry_wheel_variance_m2_per_m, 0.0, 1.0);
 }
 

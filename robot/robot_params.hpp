@@ -25,7 +25,7 @@ struct RobotParams : RobotGeometry {
   /// exceeds the ~14 N that friction holds per wheel, and the wheels slip at every command change.
   double max_wheel_accel_rad_s2 = 50.0;
   int encoder_ticks_per_rev = 2048;    ///< wheel encoder resolution; [1, 1e9]
-  double encoder_tick_noise_std = 0.0; ///< std of an additive Gaussian tick error per reading (ticks); [0, 1e6]
+  double encoder_tick_noise_std_ticks = 0.0; ///< std of an additive Gaussian tick error per reading (ticks); [0, 1e6]
   /// Odometry noise model: each wheel's travel d (m) gets a variance k*|d| (m^2), so after a
   /// wheel has rolled D metres its travel is uncertain by sqrt(k*D). Feeds the odometry
   /// covariance only; it adds no error to the simulated ticks. (m^2/m); [0, 1]

@@ -174,7 +174,7 @@ class ClosedLoopObserver final : public RunObserver {
     x["detections_missed"] = sensor_.passes_missed();
     x["detections_without_triplet"] = c.detections_without_triplet;
     x["rays_cast"] = sensor_.rays_cast();
-    x["assumed_bearing_noise_std_deg"] = RadToDeg(localizer_.params().bearing_noise_std);
+    x["assumed_bearing_noise_std_deg"] = RadToDeg(localizer_.params().bearing_noise_std_rad);
     x["estimate_initialized"] = localizer_.estimate().initialized;
     x["fix_count_evaluated"] = fix_errors_.count();
     x["fix_position_rmse_m"] = fix_errors_.position_rmse();
@@ -305,10 +305,10 @@ double AssumedBearingNoiseStd(const sensor::SensorParams& p) {
 localization::LocalizerParams EffectiveLocalizerParams(const Scenario& scenario) {
   localization::LocalizerParams params = scenario.localization;
   params.initial_pose_W = scenario.start_W;
-  if (scenario.localization_bearing_noise_std) {
-    params.bearing_noise_std = *scenario.localization_bearing_noise_std;
+  if (scenario.localization_bearing_noise_std_rad) {
+    params.bearing_noise_std_rad = *scenario.localization_bearing_noise_std_rad;
   } else if (scenario.sensor) {
-    params.bearing_noise_std = AssumedBearingNoiseStd(*scenario.sensor);
+    params.bearing_noise_std_rad = AssumedBearingNoiseStd(*scenario.sensor);
   }
   return params;
 }

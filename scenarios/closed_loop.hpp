@@ -38,7 +38,7 @@ namespace totalsim::scenarios {
 double AssumedBearingNoiseStd(const sensor::SensorParams& params);
 
 /// The localizer parameters of a run: scenario.localization with initial_pose_W = start_W and
-/// bearing_noise_std = the value given in the file or AssumedBearingNoiseStd(*scenario.sensor).
+/// bearing_noise_std_rad = the value given in the file or AssumedBearingNoiseStd(*scenario.sensor).
 localization::LocalizerParams EffectiveLocalizerParams(const Scenario& scenario);
 
 /// The physics step at which the kidnap happens: round(t_s / step_s), at least 1; -1 without one.

@@ -87,7 +87,7 @@ PlacementProblem::PlacementProblem(const Scenario& scenario, std::optional<int> 
     : scenario_(scenario) {
   sensor_ = scenario.sensor.value_or(sensor::SensorParams{});
   bearing_noise_std_rad_ =
-      scenario.localization_bearing_noise_std.value_or(AssumedBearingNoiseStd(sensor_));
+      scenario.localization_bearing_noise_std_rad.value_or(AssumedBearingNoiseStd(sensor_));
   const PlaceConfig& place = scenario.place;
   start_ = scenario.beacons;
   const int count =

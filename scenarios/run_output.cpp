@@ -84,7 +84,13 @@ void AppendTumLine(std::string& out, double t_s, const Pose2& X) {
 std::string RunScenarioFingerprint(const Scenario& scenario) {
   Scenario run = scenario;
   FitToDuration(run);
+  // Pictures do not change a run: the render: section is replaced by one fixed canonical
+  // section, the defaults the fingerprint was introduced with (every overlay but sensor_ray and
+  // rejected_fixes). It must not follow today's defaults, or a newer totalsim would refuse to
+  // redraw the run directories of an older one.
   run.render = RenderConfig{};
+  run.render.overlays.sensor_ray = false;
+  run.render.overlays.rejected_fixes = false;
   return Fnv1a64Hex(ScenarioFingerprint(run));
 }
 

@@ -128,10 +128,10 @@ void ValidateSensing(const Scenario& s) {
               detail::FormatValue(kMaxRaysPerSecond) + ")");
     }
   }
-  if (s.localization_bearing_noise_std) {
+  if (s.localization_bearing_noise_std_rad) {
     // Checked in the unit of the key; the localizer's own bound is pi rad.
     RequireInRange("localization.bearing_noise_std_deg",
-                   RadToDeg(*s.localization_bearing_noise_std), 0.0, 180.0);
+                   RadToDeg(*s.localization_bearing_noise_std_rad), 0.0, 180.0);
   }
   Nested("localization", [&] { s.localization.Validate(); });
   // The localizer interpolates odometry back to the oldest bearing of a triplet.

@@ -135,9 +135,9 @@ struct Scenario {
   /// The beacon localizer fed by the sensor (`localization:`); used only with a sensor.
   /// initial_pose_W is overwritten with start_W by the run.
   localization::LocalizerParams localization;
-  /// localization.bearing_noise_std when the file gives it (rad); absent: derived from the
+  /// localization.bearing_noise_std_deg when the file gives it, in rad; absent: derived from the
   /// sensor by AssumedBearingNoiseStd().
-  std::optional<double> localization_bearing_noise_std;
+  std::optional<double> localization_bearing_noise_std_rad;
   std::optional<KidnapConfig> kidnap;
   RenderConfig render;  ///< pictures of the run (`render:`); FitToDuration() drops late ones
   PlaceConfig place;    ///< beacon placement (`place:`), read by `totalsim place` only

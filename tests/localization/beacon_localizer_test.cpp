@@ -80,7 +80,7 @@ struct RunConfig {
   double duration_s = 10.0;
   double odom_dt_s = 0.005;
   double turret_hz = 10.0;
-  double bearing_noise_std = 0.0;
+  double bearing_noise_std_rad = 0.0;
   double odometry_scale_bias = 0.0;
   double odometry_heading_bias_per_m = 0.0;
   bool odometry_noise = false;
@@ -123,7 +123,7 @@ void Generate(const RunConfig& cfg, const std::function<void(const Event&)>& sin
           const double mid = 0.5 * (lo + hi);
           (gap(p, mid) > 0.0 ? lo : hi) = mid;
         }
-        const double phi = Bearing(p, cfg.truth(hi)) + cfg.bearing_noise_std * gauss(rng);
+        const double phi = Bearing(p, cfg.truth(hi)) + cfg.bearing_noise_std_rad * gauss(rng);
         detections.push_back({true, hi, {}, {id, hi, WrapToPi(phi)}});
       }
     }
@@ -171,8 +171,8 @@ LocalizerParams KnownStart(const Pose2& X_WB0) {
   LocalizerParams params;
   params.initial_pose_known = true;
   params.initial_pose_W = X_WB0;
-  params.initial_position_std = 0.01;
-  params.initial_heading_std = 0.01;
+  params.initial_position_std_m = 0.01;
+  params.initial_heading_std_rad = 0.01;
   return params;
 }
 
@@ -198,8 +198,8 @@ TEST(LocalizerParamsTest, DefaultsAreValidAndErrorsNameTheField) {
   p.max_inv_abs_d = -1.0;
   EXPECT_EQ(field_of(p), "max_inv_abs_d");
   p = {};
-  p.bearing_noise_std = kNaN;
-  EXPECT_EQ(field_of(p), "bearing_noise_std");
+  p.bearing_noise_std_rad = kNaN;
+  EXPECT_EQ(field_of(p), "bearing_noise_std_rad");
   p = {};
   p.odometry_noise.heading_var_per_m = -1.0;
   EXPECT_EQ(field_of(p), "odometry_noise.heading_var_per_m");
@@ -273,14 +273,14 @@ TEST(TotalFixCovarianceTest, FixSpreadMatchesSigmaPropagation) {
   RunConfig cfg;
   cfg.truth = Static(X_WB);
   cfg.duration_s = 300.0;
-  cfg.bearing_noise_std = sigma;
+  cfg.bearing_noise_std_rad = sigma;
   cfg.seed = 7;
   LocalizerParams params;
   params.fusion = FusionMode::kTotalOnly;
-  params.bearing_noise_std = sigma;
+  params.bearing_noise_std_rad = sigma;
   params.bearing_reuse_inflation = 1.0;
-  params.fix_position_std_floor = 1e-9;
-  params.fix_heading_std_floor = 1e-9;
+  params.fix_position_std_floor_m = 1e-9;
+  params.fix_heading_std_floor_rad = 1e-9;
   BeaconLocalizer localizer(beacons, params);
   std::vector<Eigen::Vector3d> errors;
   Eigen::Matrix3d R_sum = Eigen::Matrix3d::Zero();
@@ -314,11 +314,11 @@ TEST_P(EkfConsistencyTest, NeesMeanIsNearThree) {
   RunConfig cfg;
   cfg.truth = Circle(1.0, 1.0);
   cfg.duration_s = 200.0;
-  cfg.bearing_noise_std = 1e-3;
+  cfg.bearing_noise_std_rad = 1e-3;
   cfg.odometry_noise = true;
   cfg.seed = GetParam();
   LocalizerParams params = KnownStart(cfg.truth(0.0));
-  params.bearing_noise_std = cfg.bearing_noise_std;
+  params.bearing_noise_std_rad = cfg.bearing_noise_std_rad;
   BeaconLocalizer localizer(cfg.beacons, params);
   double nees_sum = 0.0;
   long n = 0;
@@ -344,13 +344,13 @@ TEST(BeaconLocalizerTest, EkfBeatsBiasedOdometry) {
   RunConfig cfg;
   cfg.truth = Circle(1.0, 1.0);
   cfg.duration_s = 60.0;
-  cfg.bearing_noise_std = 1e-3;
+  cfg.bearing_noise_std_rad = 1e-3;
   cfg.odometry_scale_bias = 0.02;          // wheels 2 % too large
   cfg.odometry_heading_bias_per_m = 0.01;  // 0.01 rad of heading drift per metre
   cfg.seed = 3;
   const std::vector<Event> events = Generate(cfg);
   LocalizerParams params = KnownStart(cfg.truth(0.0));
-  params.bearing_noise_std = cfg.bearing_noise_std;
+  params.bearing_noise_std_rad = cfg.bearing_noise_std_rad;
   params.odometry_noise.position_var_per_m = 4e-4;  // covers the 2 % bias over 0.1 s
   params.odometry_noise.heading_var_per_m = 4e-4;
   BeaconLocalizer ekf(cfg.beacons, params);
@@ -377,13 +377,13 @@ TEST(BeaconLocalizerTest, UnknownStartIsInitializedByTheFirstUsableFix) {
   RunConfig cfg;
   cfg.truth = Circle(1.0, 1.0);
   cfg.duration_s = 5.0;
-  cfg.bearing_noise_std = 1e-3;
+  cfg.bearing_noise_std_rad = 1e-3;
   cfg.seed = 4;
   const std::vector<Event> events = Generate(cfg);
   for (FusionMode mode : {FusionMode::kEkf, FusionMode::kTotalOnly, FusionMode::kOdometryOnly}) {
     LocalizerParams params;  // initial_pose_known = false; the initial pose (origin) is wrong
     params.fusion = mode;
-    params.bearing_noise_std = cfg.bearing_noise_std;
+    params.bearing_noise_std_rad = cfg.bearing_noise_std_rad;
     BeaconLocalizer localizer(cfg.beacons, params);
     EXPECT_FALSE(localizer.estimate().initialized);
     std::vector<FixOutcome> outcomes;
@@ -477,7 +477,7 @@ TEST(BeaconLocalizerTest, GateRejectsAnOutlierBearing) {
   RunConfig cfg;
   cfg.truth = Circle(1.0, 1.0);
   cfg.duration_s = 10.0;
-  cfg.bearing_noise_std = 1e-3;
+  cfg.bearing_noise_std_rad = 1e-3;
   cfg.seed = 5;
   std::vector<Event> events = Generate(cfg);
   std::size_t outlier = 0;
@@ -489,7 +489,7 @@ TEST(BeaconLocalizerTest, GateRejectsAnOutlierBearing) {
   }
   events[outlier].detection.phi_rad += 0.2;  // 11 degrees: a reflection, say
   LocalizerParams params = KnownStart(cfg.truth(0.0));
-  params.bearing_noise_std = cfg.bearing_noise_std;
+  params.bearing_noise_std_rad = cfg.bearing_noise_std_rad;
   BeaconLocalizer localizer(cfg.beacons, params);
   double max_error = 0.0;
   std::optional<FixOutcome> outlier_outcome;
@@ -561,10 +561,10 @@ TEST(BeaconLocalizerTest, RecoversFromKidnapping) {
   cfg.truth = [&](double t) { return t < t_kidnap ? circle(t) : Compose(kidnap, circle(t)); };
   cfg.felt = circle;  // the wheels do not notice
   cfg.duration_s = 12.0;
-  cfg.bearing_noise_std = 1e-3;
+  cfg.bearing_noise_std_rad = 1e-3;
   cfg.seed = 9;
   LocalizerParams params = KnownStart(circle(0.0));
-  params.bearing_noise_std = cfg.bearing_noise_std;
+  params.bearing_noise_std_rad = cfg.bearing_noise_std_rad;
   BeaconLocalizer localizer(cfg.beacons, params);
   double t_reinit = kInf;
   Feed(localizer, Generate(cfg), [&](const FixRecord& fix, const BeaconLocalizer&) {
@@ -643,7 +643,7 @@ TEST(BeaconLocalizerTest, SameInputsGiveBitIdenticalOutputs) {
   RunConfig cfg;
   cfg.truth = Circle(1.0, 1.0);
   cfg.duration_s = 20.0;
-  cfg.bearing_noise_std = 2e-3;
+  cfg.bearing_noise_std_rad = 2e-3;
   cfg.odometry_noise = true;
   cfg.seed = 21;
   const std::vector<Event> events = Generate(cfg);
@@ -668,11 +668,11 @@ TEST(BeaconLocalizerTest, SoakOneHourStaysBoundedAndAccurate) {
   cfg.truth = Circle(1.0, 1.0);
   cfg.duration_s = 3600.0;
   cfg.odom_dt_s = 0.01;
-  cfg.bearing_noise_std = 1e-3;
+  cfg.bearing_noise_std_rad = 1e-3;
   cfg.odometry_scale_bias = 0.01;
   cfg.seed = 33;
   LocalizerParams params = KnownStart(cfg.truth(0.0));
-  params.bearing_noise_std = cfg.bearing_noise_std;
+  params.bearing_noise_std_rad = cfg.bearing_noise_std_rad;
   params.odometry_buffer_capacity = 128;
   BeaconLocalizer localizer(cfg.beacons, params);
   double max_error = 0.0;

@@ -54,8 +54,8 @@ TEST(RobotParamsTest, RejectsOutOfRangeValuesNamingFieldAndValue) {
   p.encoder_ticks_per_rev = 0;
   ExpectRejected(p, "encoder_ticks_per_rev", "0 is out of range [1, 1000000000]");
   p = {};
-  p.encoder_tick_noise_std = -1.0;
-  ExpectRejected(p, "encoder_tick_noise_std", "-1");
+  p.encoder_tick_noise_std_ticks = -1.0;
+  ExpectRejected(p, "encoder_tick_noise_std_ticks", "-1");
   p = {};
   p.max_wheel_accel_rad_s2 = -5.0;
   ExpectRejected(p, "max_wheel_accel_rad_s2", "-5");

@@ -118,7 +118,7 @@ TEST(RobotNoiseTest, TickNoiseIsReproducibleFromTheSeed) {
     sim::World world(sim::PhysicsParams{}, sim::testing::LargeArena(),
                      sim::testing::ThreeBeacons());
     RobotParams params;
-    params.encoder_tick_noise_std = 1.5;
+    params.encoder_tick_noise_std_ticks = 1.5;
     Robot robot(world, params, Pose2{}, seed);
     robot.SetWheelCommand({6.0, 7.0});
     for (int i = 0; i < 500; ++i) robot.Step();

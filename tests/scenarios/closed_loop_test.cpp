@@ -77,13 +77,13 @@ TEST(ClosedLoopTest, SensorAndLocalizationKeysFillTheStructs) {
   EXPECT_EQ(s.localization.triplet_selection, localization::TripletSelection::kMostRecent);
   EXPECT_EQ(s.localization.odometry_noise.position_var_per_m, 2e-4);
   EXPECT_EQ(s.localization.reinit_after_rejections, 0);
-  EXPECT_DOUBLE_EQ(EffectiveLocalizerParams(s).bearing_noise_std, DegToRad(0.5));
+  EXPECT_DOUBLE_EQ(EffectiveLocalizerParams(s).bearing_noise_std_rad, DegToRad(0.5));
   EXPECT_EQ(EffectiveLocalizerParams(s).initial_pose_W.p, s.start_W.p);
 }
 
 TEST(ClosedLoopTest, BearingNoiseDefaultsFromTheSensor) {
   const Scenario s = LoadScenarioString(kClosedLoop, "x.yaml");
-  EXPECT_DOUBLE_EQ(EffectiveLocalizerParams(s).bearing_noise_std,
+  EXPECT_DOUBLE_EQ(EffectiveLocalizerParams(s).bearing_noise_std_rad,
                    AssumedBearingNoiseStd(*s.sensor));
 }
 

@@ -122,7 +122,7 @@ TEST_F(RunnerTest, ObserversPlugIntoTheLoop) {
 
 TEST_F(RunnerTest, SameSeedSameRunDifferentSeedDifferentNoise) {
   Scenario s = ShortDefault();
-  s.robot.encoder_tick_noise_std = 2.0;
+  s.robot.encoder_tick_noise_std_ticks = 2.0;
   const RunSummary a = RunScenario(s);
   const RunSummary b = RunScenario(s);
   EXPECT_EQ(a.final_state_hash, b.final_state_hash);
@@ -134,7 +134,7 @@ TEST_F(RunnerTest, SameSeedSameRunDifferentSeedDifferentNoise) {
 
 TEST_F(RunnerTest, SeedsDoNotMatterWithoutNoise) {
   Scenario s = ShortDefault();
-  s.robot.encoder_tick_noise_std = 0.0;
+  s.robot.encoder_tick_noise_std_ticks = 0.0;
   const RunSummary a = RunScenario(s);
   s.seed = 12345;
   const RunSummary b = RunScenario(s);
@@ -162,7 +162,7 @@ TEST_F(RunnerTest, DrivesToANearbyWaypointOnTruthFeedback) {
 
 TEST_F(RunnerTest, ImpossibleCriterionFailsWithAReadableLine) {
   Scenario s = ShortDefault();
-  s.robot.encoder_tick_noise_std = 2.0;
+  s.robot.encoder_tick_noise_std_ticks = 2.0;
   s.expect.position_rmse_m = 1e-9;
   s.expect.final_waypoint_error_m = 100.0;
   const RunSummary summary = RunScenario(s);

@@ -192,7 +192,13 @@ TEST(SchemaTest, RenamedFieldsAreTheOnesValidateReports) {
       {"waypoints_W", "waypoints"},
       {"yaw_rad", "yaw_deg"},
       {"start_W", "start"},
-      {"bearing_noise_std", "bearing_noise_std_deg"}};
+      {"bearing_noise_std_rad", "bearing_noise_std_deg"},
+      // Struct fields with their unit in the name, under the YAML keys users already write.
+      {"fix_position_std_floor_m", "fix_position_std_floor"},
+      {"fix_heading_std_floor_rad", "fix_heading_std_floor"},
+      {"initial_position_std_m", "initial_position_std"},
+      {"initial_heading_std_rad", "initial_heading_std"},
+      {"encoder_tick_noise_std_ticks", "encoder_tick_noise_std"}};
   const auto renames = schema::ValidatedNames();
   using Renames = std::set<std::pair<std::string, std::string>>;
   EXPECT_EQ(Renames(renames.begin(), renames.end()), expected);
