@@ -47,15 +47,22 @@ TEST_F(OffscreenContextTest, GivesACoreProfileContext) {
 TEST_F(OffscreenContextTest, CreateAndDestroyFiftyTimes) {
   for (int i = 0; i < 50; ++i) {
     std::unique_ptr<OffscreenContext> context = CreateOffscreenContext();
+    ASSERT_NE(context, nullptr) << "context " << i;
     context->MakeCurrent();
     context->MakeCurrent();  // idempotent
+    EXPECT_NE(context->backend(), ContextBackend::kAuto) << "a made context names its back end";
+    EXPECT_FALSE(context->Description().empty());
   }
 }
 
 TEST_F(OffscreenContextTest, SeveralContextsAtOnce) {
   std::vector<std::unique_ptr<OffscreenContext>> contexts;
   for (int i = 0; i < 5; ++i) contexts.push_back(CreateOffscreenContext());
-  for (auto& c : contexts) c->MakeCurrent();
+  for (auto& c : contexts) {
+    ASSERT_NE(c, nullptr);
+    c->MakeCurrent();
+    EXPECT_NE(c->backend(), ContextBackend::kAuto);
+  }
   // Destroyed in reverse order, and not current when destroyed (except the last one made).
   while (!contexts.empty()) contexts.pop_back();
 }
@@ -129,8 +136,12 @@ TEST_F(EglContextTest, GivesACoreProfileContext) {
 
 TEST_F(BothBackendsTest, CreateAndDestroyTwentyTimesBesideOsmesa) {
   const std::unique_ptr<OffscreenContext> osmesa = CreateOffscreenContext(ContextBackend::kOsmesa);
+  ASSERT_NE(osmesa, nullptr);
+  EXPECT_EQ(osmesa->backend(), ContextBackend::kOsmesa);
   for (int i = 0; i < 20; ++i) {
     std::unique_ptr<OffscreenContext> egl = CreateOffscreenContext(ContextBackend::kEgl);
+    ASSERT_NE(egl, nullptr) << i;
+    EXPECT_EQ(egl->backend(), ContextBackend::kEgl);
     egl->MakeCurrent();
     osmesa->MakeCurrent();
     egl->MakeCurrent();

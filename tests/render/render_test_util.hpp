@@ -1,6 +1,8 @@
 #pragma once
 // Shared scene, tolerances and pixel helpers of the renderer tests.
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdlib>
@@ -8,6 +10,7 @@
 
 #include "render/camera.hpp"
 #include "render/image.hpp"
+#include "render/renderer.hpp"
 #include "render/scene.hpp"
 
 namespace totalsim::render::test {
@@ -88,5 +91,19 @@ inline std::string ToString(Rgba8 c) {
   return "(" + std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) +
          ", " + std::to_string(c.a) + ")";
 }
+
+/// A fixture whose tests share one Renderer (context and shaders made once per suite).
+class SharedRendererTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { renderer_ = new Renderer(); }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    renderer_ = nullptr;
+  }
+  static Renderer& renderer() { return *renderer_; }
+
+ private:
+  static inline Renderer* renderer_ = nullptr;
+};
 
 }  // namespace totalsim::render::test

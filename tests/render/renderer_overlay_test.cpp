@@ -17,20 +17,7 @@ namespace {
 using test::KnownFrame;
 using test::KnownScene;
 
-class RendererOverlayTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { renderer_ = new Renderer(); }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    renderer_ = nullptr;
-  }
-  static Renderer& renderer() { return *renderer_; }
-
- private:
-  static Renderer* renderer_;
-};
-
-Renderer* RendererOverlayTest::renderer_ = nullptr;
+class RendererOverlayTest : public test::SharedRendererTest {};
 
 bool Overlap(const PixelRect& a, const PixelRect& b) {
   return a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;

@@ -23,20 +23,7 @@ using test::PixelAt;
 using test::SmallOptions;
 using test::ToString;
 
-class RendererTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { renderer_ = new Renderer(); }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    renderer_ = nullptr;
-  }
-  static Renderer& renderer() { return *renderer_; }
-
- private:
-  static Renderer* renderer_;
-};
-
-Renderer* RendererTest::renderer_ = nullptr;
+class RendererTest : public test::SharedRendererTest {};
 
 TEST_F(RendererTest, OutputHasTheRequestedSizeAndIsOpaque) {
   RenderOptions options = SmallOptions();

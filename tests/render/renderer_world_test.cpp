@@ -20,20 +20,7 @@ using test::PixelAt;
 using test::SmallOptions;
 using test::ToString;
 
-class RendererWorldTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { renderer_ = new Renderer(); }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    renderer_ = nullptr;
-  }
-  static Renderer& renderer() { return *renderer_; }
-
- private:
-  static Renderer* renderer_;
-};
-
-Renderer* RendererWorldTest::renderer_ = nullptr;
+class RendererWorldTest : public test::SharedRendererTest {};
 
 /// The beam colour over the light floor: clearly red (the orange odometry is kept away).
 bool Reddish(Rgba8 c) { return c.r > c.g + 80 && c.r > c.b + 80 && c.g < 120; }
