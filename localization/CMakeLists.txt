@@ -9,3 +9,10 @@ totalsim_component(totalsim_localization
 # stay bit-identical, about 3x faster in that loop.
 set_source_files_properties(error_map.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math")
+# Under the sanitizers the tree compiles at -O1 (CMakePresets.json, asan), but the three files
+# with an x86-64-v3 (FMA) clone stay at -O2: GCC fuses a*b+c into FMA only from -O2, and the
+# asan tree must give the release tree's trajectories bit for bit
+# (asan.builds.identical_trajectories). Without FMA, -O1 and -O2 give the same IEEE results.
+if(TOTALSIM_SANITIZE)
+  set_property(SOURCE total.cpp total_batch.cpp error_map.cpp APPEND PROPERTY COMPILE_OPTIONS -O2)
+endif()

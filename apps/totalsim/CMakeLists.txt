@@ -18,4 +18,12 @@ target_link_libraries(totalsim PRIVATE totalsim_render)
 # trajectory (the libraries that do keep -O2, so the release and asan runs stay bit-identical).
 if(TOTALSIM_SANITIZE)
   target_compile_options(totalsim PRIVATE -O1)
+else()
+  # In the release tree too, the files that only parse options and write reports (CLI11 and
+  # JSON templates: 12-27 s each at -O3) compile at -O1; the per-sample and per-point work
+  # (render_observer, errormap_plots, triangulate_rows, the libraries) keeps the build's level.
+  foreach(_cli place_command render_command run_command sweep_command triangulate_command main
+          errormap_command errormap_report_files)
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_cli}.cpp PROPERTIES COMPILE_OPTIONS -O1)
+  endforeach()
 endif()
