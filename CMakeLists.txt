@@ -20,6 +20,17 @@ set(TOTALSIM_TEST_PREFIX "" CACHE STRING
     "Prefix of every ctest name (the asan preset uses asan. so that one ctest run can hold both trees)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# GNU gold (binutils, always beside g++) links the ~80 test programs several times faster than
+# the default BFD linker; where it is missing the default linker is used.
+option(TOTALSIM_GOLD "Link with GNU gold when the compiler accepts -fuse-ld=gold" ON)
+if(TOTALSIM_GOLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=gold" TOTALSIM_HAVE_GOLD)
+  if(TOTALSIM_HAVE_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
 include(TotalsimWarnings)
 include(TotalsimDependencies)
 

@@ -8,12 +8,8 @@ function(totalsim_test name)
   # Test code itself is not optimized much: its compile time is mostly code generation for the
   # GoogleTest macros (a precompiled header saved nothing measurable), and only the libraries'
   # optimization level matters for speed and for the results (see README, determinism).
-  # Under the sanitizers -O0 compiles a test file in about 60 % of the time of -O1.
-  if(TOTALSIM_SANITIZE)
-    target_compile_options(${name} PRIVATE -O0)
-  else()
-    target_compile_options(${name} PRIVATE -O1)
-  endif()
+  # -O0 compiles a test file in about 60 % of the time of -O1 under the sanitizers, 80 % without.
+  target_compile_options(${name} PRIVATE -O0)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()

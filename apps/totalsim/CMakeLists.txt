@@ -13,11 +13,12 @@ target_include_directories(totalsim PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(totalsim PRIVATE totalsim_triangulate_rows totalsim_localization
                                        totalsim_scenarios CLI11::CLI11 totalsim_warnings)
 target_link_libraries(totalsim PRIVATE totalsim_render)
-# Under the sanitizers the command-line code compiles at -O1, as the tests do: CLI11 and JSON
+# Under the sanitizers the command-line code compiles at -O0, as the tests do: CLI11 and JSON
 # templates at -O2 with ASan + UBSan cost 50-100 s per file, and nothing here computes a
 # trajectory (the libraries that do keep -O2, so the release and asan runs stay bit-identical).
 if(TOTALSIM_SANITIZE)
-  target_compile_options(totalsim PRIVATE -O1)
+  # -O0: the command-line files took 23-50 s each at -O1 under ASan + UBSan.
+  target_compile_options(totalsim PRIVATE -O0)
 else()
   # In the release tree too, the files that only parse options and write reports (CLI11 and
   # JSON templates: 12-27 s each at -O3) compile at -O1; the per-sample and per-point work

@@ -22,6 +22,7 @@
 #include "core/process.hpp"
 #include "apps/totalsim/command.hpp"
 #include "apps/totalsim/gnuplot.hpp"
+#include "apps/totalsim/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "localization/error_map.hpp"
 #include "core/validation.hpp"
@@ -509,18 +510,34 @@ int Run(const Args& args) {
   options.threads = args.threads;
   options.seed = scenario.seed;
   options.stop = signals.flag();
-  const bool bar = !args.quiet && ::isatty(STDERR_FILENO);
-  if (bar) {
-    options.progress = [](std::int64_t done, std::int64_t total, double best) {
-      std::fprintf(
-          stderr, "\rtotalsim place: %lld / %lld evaluations, best objective %s mm   ",
-          static_cast<long long>(done), static_cast<long long>(total),
-          best < kInfeasibleObjective_m ? Fixed(1000.0 * best, 3).c_str() : "(infeasible)");
-      std::fflush(stderr);
-    };
-  }
+  // The commands' one progress display (apps/totalsim/progress.hpp): an estimate line before
+  // a search expected to take more than a minute, a bar on a terminal.
+  const auto start = std::chrono::steady_clock::now();
+  const auto wall_s = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double best_m = kInfeasibleObjective_m;  // updated on the calling thread only
+  LongWork::Options progress_options;
+  progress_options.command = "place";
+  progress_options.bar = !args.quiet && ::isatty(STDERR_FILENO);
+  progress_options.estimate = !args.quiet;
+  progress_options.what = [&options](double, double) {
+    return "for " + std::to_string(options.max_evals) + " evaluations";
+  };
+  progress_options.detail = [&best_m](double done, double total, double) {
+    return std::to_string(static_cast<long long>(done)) + " / " +
+           std::to_string(static_cast<long long>(total)) + " evaluations, best objective " +
+           (best_m < kInfeasibleObjective_m ? Fixed(1000.0 * best_m, 3) + " mm"
+                                            : std::string("(infeasible)")) +
+           " ";
+  };
+  LongWork progress(std::move(progress_options), static_cast<double>(std::max(options.max_evals, 1)));
+  options.progress = [&](std::int64_t done, std::int64_t, double best) {
+    best_m = best;
+    progress.Update(static_cast<double>(done), wall_s());
+  };
   const PlaceResult r = OptimizePlacement(*problem, options);
-  if (bar) std::fprintf(stderr, "\n");
+  progress.End(static_cast<double>(r.evaluations), wall_s(), !signals.flag()->load());
 
   // The placed scenario, checked through the loader before it is written.
   std::string placed_yaml;
