@@ -22,9 +22,10 @@ set(TOTALSIM_TEST_PREFIX "" CACHE STRING
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 # GNU gold (binutils, always beside g++) links the ~80 test programs several times faster than
-# the default BFD linker; where it is missing the default linker is used.
+# the default BFD linker; where it is missing the default linker is used. GCC trees only: with
+# clang's sanitizer runtime gold warns about every local __asan_* symbol (the fuzz tree).
 option(TOTALSIM_GOLD "Link with GNU gold when the compiler accepts -fuse-ld=gold" ON)
-if(TOTALSIM_GOLD)
+if(TOTALSIM_GOLD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   include(CheckLinkerFlag)
   check_linker_flag(CXX "-fuse-ld=gold" TOTALSIM_HAVE_GOLD)
   if(TOTALSIM_HAVE_GOLD)

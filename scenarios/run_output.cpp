@@ -19,8 +19,6 @@
 namespace totalsim::scenarios {
 namespace {
 
-constexpr std::size_t kFileBufferBytes = 1 << 16;
-
 std::filesystem::path CreatedDirectory(const std::filesystem::path& dir) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(dir, ec);
