@@ -13,13 +13,8 @@
 namespace totalsim::render {
 
 using detail::BeaconLabel;
-using detail::Circumcircle;
-using detail::ClipToBox;
 using detail::FormatNumber;
-using detail::InsideRuns;
 using detail::NiceLength;
-using detail::SplitAt;
-using detail::ToWorld;
 
 // output pixels per metre (top view exact; perspective at centre)
 double Renderer::Impl::MeasureText(const std::u32string& text, FontFace face, int px) {

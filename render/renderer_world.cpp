@@ -12,12 +12,9 @@
 
 namespace totalsim::render {
 
-using detail::BeaconLabel;
 using detail::Circumcircle;
 using detail::ClipToBox;
-using detail::FormatNumber;
 using detail::InsideRuns;
-using detail::NiceLength;
 using detail::SplitAt;
 using detail::ToWorld;
 

@@ -14,8 +14,8 @@ target_link_libraries(totalsim PRIVATE totalsim_triangulate_rows totalsim_locali
                                        totalsim_scenarios CLI11::CLI11 totalsim_warnings)
 target_link_libraries(totalsim PRIVATE totalsim_render)
 # Under the sanitizers the command-line code compiles at -O0, as the tests do: CLI11 and JSON
-# templates at -O2 with ASan + UBSan cost 50-100 s per file, and nothing here computes a
-# trajectory (the libraries that do keep -O2, so the release and asan runs stay bit-identical).
+# templates cost 23-50 s per file at -O1 with ASan + UBSan, and nothing here computes a
+# trajectory (the files that decide its last bits, ToTal's FMA clones, keep -O2 in every tree).
 if(TOTALSIM_SANITIZE)
   # -O0: the command-line files took 23-50 s each at -O1 under ASan + UBSan.
   target_compile_options(totalsim PRIVATE -O0)

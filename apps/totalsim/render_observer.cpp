@@ -100,9 +100,13 @@ const char* RunPictures::ViewSuffix(render::View view) {
   return view == render::View::kPerspective ? "_perspective" : "";
 }
 
+render::View RunPictures::FrameView(scenarios::RenderView view) {
+  return view == scenarios::RenderView::kPerspective ? render::View::kPerspective
+                                                     : render::View::kTop;
+}
+
 std::string RunPictures::FramePattern(scenarios::RenderView view) {
-  return view == scenarios::RenderView::kPerspective ? "frame_%05d_perspective.png"
-                                                     : "frame_%05d.png";
+  return std::string("frame_%05d") + ViewSuffix(FrameView(view)) + ".png";
 }
 
 RunPictures::~RunPictures() = default;
@@ -186,13 +190,12 @@ void RunPictures::AddRecord(const scenarios::TrajectoryRecord& r) {
   if (plan_.frames_every_s > 0.0) {
     while (static_cast<double>(next_frame_) * plan_.frames_every_s <= due) {
       char name[48];
+      const render::View view = FrameView(plan_.view);
       std::snprintf(name, sizeof name, "frame_%05lld%s.png", static_cast<long long>(next_frame_),
-                    plan_.view == scenarios::RenderView::kPerspective ? "_perspective" : "");
+                    ViewSuffix(view));
       const fs::path dir = plan_.out_dir / "frames";
       if (next_frame_ == 0) fs::create_directories(dir);
-      Draw(plan_.view == scenarios::RenderView::kPerspective ? render::View::kPerspective
-                                                             : render::View::kTop,
-           dir / name);
+      Draw(view, dir / name);
       ++next_frame_;
     }
   }

@@ -128,6 +128,8 @@ class RunPictures {
   static const char* ViewSuffix(render::View view);
   /// The frame file name pattern (printf, one %05d) of the plan's frame view.
   static std::string FramePattern(scenarios::RenderView view);
+  /// The view the frame sequence is drawn in: perspective for view perspective, else top.
+  static render::View FrameView(scenarios::RenderView view);
 
  private:
   void Snapshot(double label_t_s);
