@@ -69,6 +69,8 @@ TEST(TotalJacobian, HeadingColumnSumIsMinusOneForARotation) {
   const TotalSolver solver(kBeacons);
   const Eigen::Matrix3d J = TotalPoseJacobian(solver, ExactBearings(kBeacons, Pose2{{0.3, 0.1}, 0.4}));
   const Eigen::Vector3d response = J * Eigen::Vector3d::Ones();
+  // J is a central difference with a 1e-6 rad step: its error is about 1e-9 per entry
+  // (rounding, see total_jacobian.hpp; truncation 1e-12 relative); 1e-7 leaves a factor 100.
   EXPECT_NEAR(response.x(), 0.0, 1e-7);
   EXPECT_NEAR(response.y(), 0.0, 1e-7);
   EXPECT_NEAR(response.z(), -1.0, 1e-7);
