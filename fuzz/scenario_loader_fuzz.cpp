@@ -8,12 +8,15 @@
 //     the source name (or "--set " for an assignment ParseOverride rejects);
 //   - a scenario that loads has an effective YAML (EffectiveScenarioYamlString does not throw)
 //     that loads back, without overrides, into the same scenario (ScenarioFingerprint), and
-//     whose own effective YAML is the same text (a fixed point).
+//     whose own effective YAML is the same text (a fixed point). The one refusal allowed: a
+//     file so near the size or value limits that every key written out would pass them gets a
+//     ScenarioError naming "(its effective scenario, every key written out)", as `run` does.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,10 +69,18 @@ bool TryLoad(std::string_view text, const char* source, const std::vector<Overri
   }
 }
 
-std::string EffectiveOrAbort(std::string_view text, const char* source,
-                             const std::vector<Override>& overrides) {
+/// The effective YAML, or nullopt for the documented refusal of a file at the limits.
+std::optional<std::string> EffectiveOrAbort(std::string_view text, const char* source,
+                                            const std::vector<Override>& overrides) {
   try {
     return EffectiveScenarioYamlString(text, source, overrides);
+  } catch (const ScenarioError& e) {
+    CheckMessage(e, source);
+    if (std::string_view(e.what()).find("(its effective scenario, every key written out)") ==
+        std::string_view::npos) {
+      Fail("EffectiveScenarioYamlString threw on a scenario that loads", e.what());
+    }
+    return std::nullopt;
   } catch (const std::exception& e) {
     Fail("EffectiveScenarioYamlString threw on a scenario that loads", e.what());
   } catch (...) {
@@ -103,7 +114,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Scenario scenario;
   if (!TryLoad(yaml, kSource, overrides, &scenario)) return 0;
 
-  const std::string effective = EffectiveOrAbort(yaml, kSource, overrides);
+  const std::optional<std::string> written = EffectiveOrAbort(yaml, kSource, overrides);
+  if (!written) return 0;
+  const std::string& effective = *written;
   Scenario reloaded;
   if (!TryLoad(effective, kEffectiveSource, {}, &reloaded)) {
     Fail("the effective YAML does not load back", effective);
@@ -113,8 +126,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
          effective + "\n--- before\n" + ScenarioFingerprint(scenario) + "\n--- after\n" +
              ScenarioFingerprint(reloaded));
   }
-  const std::string again = EffectiveOrAbort(effective, kEffectiveSource, {});
-  if (again != effective)
-    Fail("the effective YAML is not a fixed point", effective + "\n---\n" + again);
+  const std::optional<std::string> again = EffectiveOrAbort(effective, kEffectiveSource, {});
+  if (!again) Fail("the effective YAML of the effective YAML is refused", effective);
+  if (*again != effective)
+    Fail("the effective YAML is not a fixed point", effective + "\n---\n" + *again);
   return 0;
 }

@@ -113,12 +113,35 @@ Scenario LoadScenarioFile(const std::filesystem::path& path, const std::vector<O
 
 std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,
                                         const std::vector<Override>& overrides) {
-  LoadScenarioString(yaml, source_name, overrides);  // the same checks as a run
-  yaml_reader::Context ctx(source_name, overrides);
-  const YAML::Node root = yaml_file::ParseTree(ctx, yaml, source_name, overrides);
-  YAML::Emitter out;
-  out << root;
-  return std::string(out.c_str()) + "\n";
+  // Loaded exactly as a run loads it (the same checks), and written from the field lists.
+  // What is written is the scenario AFTER FitToDuration, i.e. the one that runs: a duration
+  // shorter than one step as that step, no snapshot after the end, every_s 0 when it was longer
+  // than the run, no kidnap (nor expect.kidnap_recovery_s) at or after the end. FitToDuration
+  // changes nothing in a scenario it has fitted, so loading this text gives the same Scenario
+  // bit for bit: the same ScenarioFingerprint, the same RunScenarioFingerprint (which fits
+  // again) and the same run, and loading it draws no "dropped" note again. Writing the
+  // scenario before the fit would also give the same run, but a file that does not say what
+  // ran (the dropped kidnap would still be in it).
+  const Scenario scenario = LoadScenarioString(yaml, source_name, overrides);
+  std::size_t values = 0;
+  std::string text;
+  try {
+    text = schema::WriteScenarioYaml(scenario, &values);
+  } catch (const ValidationError& e) {
+    const std::string& path = e.field();  // a key path already
+    throw ScenarioError(path, source_name + ": the effective scenario cannot be written: " +
+                                  yaml_reader::Printable(path, 200) + ": " + e.Detail());
+  }
+  // Every key written out: a file at the loader's limits may grow past them (10,000 obstacles
+  // stay far below; a workspace of aliased long-number polygons may not). Refused here, before
+  // the run, rather than written as a scenario.yaml that cannot be loaded.
+  const std::string what = source_name + " (its effective scenario, every key written out)";
+  yaml_file::RequireBoundedText(text.size(), what);
+  if (values > kMaxScenarioValues) {
+    throw ScenarioError("", what + ": " + std::to_string(values) + " values, more than the " +
+                                std::to_string(kMaxScenarioValues) + " a scenario may hold");
+  }
+  return text;
 }
 
 std::string EffectiveScenarioYaml(const std::filesystem::path& path,

@@ -84,9 +84,14 @@ Scenario LoadScenarioFile(const std::filesystem::path& path,
                           const std::vector<Override>& overrides = {},
                           const LoadOptions& options = {});
 
-/// The scenario file at path with the overrides applied, as YAML text that loads back into the
-/// same Scenario (comments and formatting are not kept). Throws ScenarioError like
-/// LoadScenarioFile, whose checks it runs.
+/// The effective scenario: the scenario file at path loaded with the overrides (and fitted to
+/// its duration) as LoadScenarioFile loads it, written as YAML from the field lists
+/// (schema::WriteScenarioYaml): every key with the value that runs, defaults included. It loads
+/// back into the same Scenario bit for bit (the same ScenarioFingerprint), and is its own
+/// effective YAML (a fixed point). Comments and formatting of the file are not kept. Throws
+/// ScenarioError like LoadScenarioFile, whose checks it runs, and when the written text would
+/// exceed kMaxScenarioBytes or kMaxScenarioValues (only a file near those limits can grow past
+/// them: 10,000 obstacles take under 3 MiB).
 std::string EffectiveScenarioYaml(const std::filesystem::path& path,
                                   const std::vector<Override>& overrides = {});
 

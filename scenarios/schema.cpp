@@ -1,11 +1,17 @@
 #include "scenarios/schema.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 
 #include "core/geometry.hpp"
+#include "core/validation.hpp"
 #include "scenarios/schema_yaml.hpp"
 
 namespace totalsim::scenarios::schema {
@@ -347,6 +353,210 @@ void ReadMap(const Context& ctx, const YAML::Node& node, const std::string& path
   fn(reader);
 }
 
+/// The word of an enumeration's value; a value that is none of the words (a struct filled by
+/// hand, not by the loader) is an error at path.
+template <typename E>
+const char* WordOf(const E& value, const std::vector<Word<E>>& words, const std::string& path) {
+  for (const auto& w : words) {
+    if (w.value == value) return w.word;
+  }
+  throw ValidationError(path, path + ": " + std::to_string(static_cast<long long>(value)) +
+                                  " is not one of " + Joined(words, ", "));
+}
+
+/// The Discriminator word of a map (the obstacle type), which decides the keys it has.
+class DiscriminatorWord : public NoOp {
+ public:
+  explicit DiscriminatorWord(std::string path) : path_(std::move(path)) {}
+  template <typename E>
+  void Discriminator(const char* key, const E& value, const std::vector<Word<E>>& words,
+                     const Key&) {
+    word_ = WordOf(value, words, Join(path_, key));
+  }
+  const char* word() const { return word_; }
+
+ private:
+  std::string path_;
+  const char* word_ = nullptr;
+};
+
+/// Writes the keys of a const scenario into a YAML emitter: every key that has a value, in
+/// list order. Sections are block maps; lists of numbers, points and words, and the items of a
+/// ListOfMaps, are flow style (one line each: compact, so a scenario at the loader's limits
+/// still fits them). values counts the YAML values written as yaml_file::RequireBoundedSize
+/// counts them (a map, each key, each value; a list and each item).
+class Writer {
+ public:
+  Writer(YAML::Emitter& out, std::string prefix, const char* type, std::size_t& values)
+      : out_(out), prefix_(std::move(prefix)), type_(type), values_(values) {}
+
+  void Number(const char* key, const double& v, const Key& k) {
+    if (Keyed(key, k)) Scalar(NumberText(v));
+  }
+  void Number(const char* key, const std::optional<double>& v, const Key& k) {
+    if (v) Number(key, *v, k);
+  }
+  /// The degree value whose conversion by the loader gives back the radians bit for bit.
+  void AngleDeg(const char* key, const double& v_rad, const Key& k) {
+    if (!Applies(k, type_)) return;
+    const std::optional<double> deg = DegreesFor(v_rad);
+    if (!deg) {
+      const std::string path = Join(prefix_, key);
+      throw ValidationError(
+          path, path + ": " + NumberText(v_rad) + " rad has no degree value that reads back to it");
+    }
+    if (Keyed(key, k)) Scalar(NumberText(*deg));
+  }
+  void AngleDeg(const char* key, const std::optional<double>& v_rad, const Key& k) {
+    if (v_rad) AngleDeg(key, *v_rad, k);
+  }
+  void Integer(const char* key, const int& v, const Key& k) {
+    if (Keyed(key, k)) Scalar(std::to_string(v));
+  }
+  void Integer(const char* key, const std::optional<int>& v, const Key& k) {
+    if (v) Integer(key, *v, k);
+  }
+  void Uint64(const char* key, const std::uint64_t& v, const Key& k) {
+    if (Keyed(key, k)) Scalar(std::to_string(v));
+  }
+  /// Quoted where a plain scalar would read back as no value (`name: null`).
+  void String(const char* key, const std::string& v, const Key& k) {
+    if (!Keyed(key, k)) return;
+    constexpr std::string_view kNullWords[] = {"", "~", "null", "Null", "NULL"};
+    if (std::find(std::begin(kNullWords), std::end(kNullWords), v) != std::end(kNullWords)) {
+      out_ << YAML::DoubleQuoted;
+    }
+    Scalar(v);
+  }
+  void Bool(const char* key, const bool& v, const Key& k) {
+    if (Keyed(key, k)) Scalar(v ? "true" : "false");
+  }
+  template <typename T>
+  void Vector(const char* key, const T& v, const Key& k) {
+    if (!Keyed(key, k)) return;
+    BeginFlowList();
+    for (int i = 0; i < v.size(); ++i) Scalar(NumberText(v[i]));
+    out_ << YAML::EndSeq;
+  }
+  template <typename E>
+  void Enum(const char* key, const E& v, const std::vector<Word<E>>& words, const Key& k) {
+    if (Keyed(key, k)) Scalar(WordOf(v, words, Join(prefix_, key)));
+  }
+  template <typename E>
+  void Discriminator(const char* key, const E& v, const std::vector<Word<E>>& words, const Key& k) {
+    Enum(key, v, words, k);
+  }
+  void Points(const char* key, const std::vector<Eigen::Vector2d>& v, const Key& k) {
+    if (!Keyed(key, k)) return;
+    BeginFlowList();
+    for (const Eigen::Vector2d& p : v) Point(p);
+    out_ << YAML::EndSeq;
+  }
+  void Polygons(const char* key, const std::vector<std::vector<Eigen::Vector2d>>& v, const Key& k) {
+    if (!Keyed(key, k)) return;
+    BeginFlowList();
+    for (const std::vector<Eigen::Vector2d>& polygon : v) {
+      BeginFlowList();
+      for (const Eigen::Vector2d& p : polygon) Point(p);
+      out_ << YAML::EndSeq;
+    }
+    out_ << YAML::EndSeq;
+  }
+  /// The times, then the word end when at_end (the loader does not keep their order).
+  void Snapshots(const char* key, const std::vector<double>& times_s, const bool& at_end,
+                 const Key& k) {
+    if (!Keyed(key, k)) return;
+    BeginFlowList();
+    for (double t : times_s) Scalar(NumberText(t));
+    if (at_end) Scalar("end");
+    out_ << YAML::EndSeq;
+  }
+  /// The words of the set flags, in list order ([] when none is set).
+  void Flags(const char* key, const std::vector<Flag<const bool>>& flags, const Key& k) {
+    if (!Keyed(key, k)) return;
+    BeginFlowList();
+    for (const auto& f : flags) {
+      if (*f.flag) Scalar(f.word);
+    }
+    out_ << YAML::EndSeq;
+  }
+  template <typename Fn>
+  void Map(const char* key, const Key& k, Fn&& fn) {
+    if (!Keyed(key, k)) return;
+    out_ << YAML::BeginMap;
+    ++values_;
+    Writer child(out_, Join(prefix_, key), nullptr, values_);
+    fn(child);
+    out_ << YAML::EndMap;
+  }
+  /// One flow map per item, with the keys its Discriminator word takes.
+  template <typename T, typename Fn>
+  void ListOfMaps(const char* key, const std::vector<T>& items, const Key& k, Fn&& fn) {
+    if (!Keyed(key, k)) return;
+    if (items.empty()) {
+      BeginFlowList();
+    } else {
+      out_ << YAML::BeginSeq;
+      ++values_;
+    }
+    const std::string path = Join(prefix_, key);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string item_path = Indexed(path, i);
+      DiscriminatorWord type(item_path);
+      fn(type, items[i]);
+      out_ << YAML::Flow << YAML::BeginMap;
+      ++values_;
+      Writer child(out_, item_path, type.word(), values_);
+      fn(child, items[i]);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
+  }
+  /// Engaged: the section with enabled_key true (when it has one) and its keys; else nothing.
+  template <typename T, typename Fn>
+  void OptionalSection(const char* key, const std::optional<T>& v, const Key& k,
+                       const char* enabled_key, Fn&& fn) {
+    if (!v || !Keyed(key, k)) return;
+    out_ << YAML::BeginMap;
+    ++values_;
+    Writer child(out_, Join(prefix_, key), nullptr, values_);
+    if (enabled_key != nullptr) child.Bool(enabled_key, true, Key{});
+    fn(child, *v);
+    out_ << YAML::EndMap;
+  }
+  /// Not a key.
+  template <typename T>
+  void Internal(const char*, const T&) {}
+
+ private:
+  /// Writes the key when it applies to this map (its value follows); false when it does not.
+  bool Keyed(const char* key, const Key& k) {
+    if (!Applies(k, type_)) return false;
+    out_ << YAML::Key << key << YAML::Value;
+    ++values_;
+    return true;
+  }
+  void Scalar(const std::string& text) {
+    out_ << text;
+    ++values_;
+  }
+  void BeginFlowList() {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    ++values_;
+  }
+  void Point(const Eigen::Vector2d& p) {
+    BeginFlowList();
+    Scalar(NumberText(p.x()));
+    Scalar(NumberText(p.y()));
+    out_ << YAML::EndSeq;
+  }
+
+  YAML::Emitter& out_;
+  std::string prefix_;
+  const char* type_;
+  std::size_t& values_;
+};
+
 /// The key reference and the renamed fields, from a default scenario.
 class Reference {
  public:
@@ -484,6 +694,58 @@ void ReadScenario(const Context& ctx, const YAML::Node& root, Scenario& s) {
 }
 
 std::vector<KeyInfo> KeyReference() { return TheReference().rows; }
+
+std::string NumberText(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, v);
+  return std::string(text, result.ptr);
+}
+
+std::optional<double> DegreesFor(double angle_rad) {
+  if (!std::isfinite(angle_rad)) return angle_rad;  // DegToRad keeps inf and NaN
+  const auto same = [&](double deg) {
+    return std::bit_cast<std::uint64_t>(DegToRad(deg)) == std::bit_cast<std::uint64_t>(angle_rad);
+  };
+  // The quotient, then its neighbours in order of distance; the shortest text wins, the
+  // nearest among equally short ones (the value a user wrote, e.g. 33.3, usually).
+  const double quotient = angle_rad / (kPi / 180.0);
+  std::optional<double> best;
+  std::size_t best_length = 0;
+  const auto consider = [&](double deg) {
+    if (!std::isfinite(deg) || !same(deg)) return;
+    const std::size_t length = NumberText(deg).size();
+    if (!best || length < best_length) {
+      best = deg;
+      best_length = length;
+    }
+  };
+  consider(quotient);
+  double below = quotient;
+  double above = quotient;
+  for (int i = 0; i < kDegreeSearchUlps; ++i) {
+    below = std::nextafter(below, -std::numeric_limits<double>::infinity());
+    above = std::nextafter(above, std::numeric_limits<double>::infinity());
+    consider(below);
+    consider(above);
+  }
+  return best;
+}
+
+std::string WriteScenarioYaml(const Scenario& s, std::size_t* values) {
+  std::size_t count = 1;  // the root map
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  Writer writer(out, "", nullptr, count);
+  VisitScenario(writer, s);
+  out << YAML::EndMap;
+  if (!out.good()) {
+    throw std::logic_error("WriteScenarioYaml: the YAML emitter failed: " + out.GetLastError());
+  }
+  if (values != nullptr) *values = count;
+  return std::string(out.c_str()) + "\n";
+}
 
 std::vector<std::pair<std::string, std::string>> ValidatedNames() { return TheReference().renames; }
 

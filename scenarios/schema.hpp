@@ -12,8 +12,10 @@
 ///     directions and tries at both ends of every range;
 ///   - the renamed fields (ValidatedNames(): the struct field names Validate() reports, mapped
 ///     back to the YAML keys the user wrote).
-/// `--set` paths and the effective YAML (scenario.yaml of a run) are the YAML tree itself, so
-/// they accept and write exactly the keys these lists read.
+///   - the writer (WriteScenarioYaml(), schema.cpp): a loaded Scenario as YAML, every key that
+///     has a value, defaults included: the effective YAML (scenario.yaml of a run), which loads
+///     back into the same Scenario bit for bit.
+/// `--set` paths are the YAML tree itself, so they accept exactly the keys these lists read.
 ///
 /// Adding a key is one line in the Visit* function of its struct (plus its README row and its
 /// test; schema_test and key_reference_test fail until both exist). Keys are listed in the order
@@ -41,10 +43,12 @@
 ///   Internal(name, value)                  a struct field that is no YAML key: fingerprint only
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "scenarios/scenario.hpp"
@@ -394,5 +398,35 @@ std::vector<KeyInfo> KeyReference();
 /// The struct field names Validate() reports that differ from their YAML key, and the key:
 /// {"p_W", "position"}, ... (each pair once).
 std::vector<std::pair<std::string, std::string>> ValidatedNames();
+
+/// The scenario as YAML text, written from the field lists: every key that has a value, in list
+/// order, defaults included. Left out: empty std::optional members, an absent OptionalSection
+/// (an engaged one is written with its enabled key true), Internal fields and the keys of
+/// another obstacle type. Enums and Discriminators as their words, Flags as the list of the set
+/// words, Snapshots as the times then `end`, numbers as NumberText, `_deg` keys as DegreesFor.
+/// Sections are block maps; lists and the items of lists of maps are flow style, one line
+/// each. Loading the text gives the same Scenario bit for bit (the same ScenarioFingerprint:
+/// Internal fields excepted, which the loader leaves at their defaults), and for a Scenario the
+/// loader produced, loading and writing it again gives the same text. Throws ValidationError
+/// (field: the key path) for an enum value that is none of its words or an angle that
+/// DegreesFor cannot write. values, when given, receives the number of YAML values of the text
+/// as the loader counts them against kMaxScenarioValues.
+std::string WriteScenarioYaml(const Scenario& s, std::size_t* values = nullptr);
+
+/// The shortest decimal text of v that reads back to the same double (std::to_chars, e.g.
+/// "0.1", "1e-300", "-0"); `.inf`, `-.inf` and `.nan`, as YAML writes them, for the others.
+std::string NumberText(double v);
+
+/// How far from angle_rad / (pi / 180) DegreesFor looks, in ulps either way.
+inline constexpr int kDegreeSearchUlps = 4;
+
+/// The degree value d of a `_deg` key whose conversion by the loader, DegToRad(d), gives back
+/// angle_rad bit for bit: the quotient angle_rad / (pi / 180) or one of its neighbours within
+/// kDegreeSearchUlps ulps, the one with the shortest NumberText (the nearest among equally
+/// short ones). An angle the loader produced came from some d; in practice the quotient itself
+/// reads back (schema_writer_test checks 200,000 angles, random bit patterns included), the
+/// neighbours are a margin. nullopt when none within the search does (an angle set by hand that
+/// no d gives); inf and NaN give themselves.
+std::optional<double> DegreesFor(double angle_rad);
 
 }  // namespace totalsim::scenarios::schema

@@ -88,6 +88,10 @@ std::string WithBeacons(std::size_t n) {
 TEST(HostileScenarioTest, TenThousandPillarsLoadAndOneMoreIsRejected) {
   const Scenario s = LoadScenarioString(WithPillars(kMaxObstacles), "x.yaml");
   EXPECT_EQ(s.arena.obstacles.size(), 10000u);
+  // Its effective YAML, every default key added to every pillar, still loads (below the limits).
+  const std::string effective = EffectiveScenarioYamlString(WithPillars(kMaxObstacles), "x.yaml");
+  EXPECT_LT(effective.size(), kMaxScenarioBytes / 2);
+  EXPECT_EQ(ScenarioFingerprint(LoadScenarioString(effective, "e.yaml")), ScenarioFingerprint(s));
   EXPECT_THAT(ErrorOf(WithPillars(kMaxObstacles + 1)),
               HasSubstr("arena.obstacles: 10001 given, at most 10000 are allowed"));
 }
