@@ -31,13 +31,6 @@ constexpr const char* kHeader =
 const std::vector<std::string> kCases = {"config1_sigma0.01deg", "config1_sigma0.1deg",
                                          "config2_sigma0.01deg", "config2_sigma0.1deg"};
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 bool GnuplotOnPath() {
   const char* path = std::getenv("PATH");
   std::istringstream in(path ? path : "");
@@ -242,16 +235,18 @@ TEST_F(ErrormapCliTest, ReplacesOnlyItsOwnFiles) {
 // Issue 12, item 7: an errormap of more than a minute says how long first.
 TEST_F(ErrormapCliTest, ALongErrormapPrintsAnEstimate) {
   const StoppedJob job = StopWhenPrinted(
-      // Rows of two points (the unit of progress), 65536 trials each: 4.19e9 triangulations,
-      // minutes of work.
+      // Rows of ten points (the unit of progress), 65536 trials each: 2.1e10 triangulations,
+      // minutes of work even for the batch solver on an idle machine. (4.19e9 was about a
+      // minute there: the estimate fell under the one-minute threshold and was rightly not
+      // printed when this test happened to run alone.)
       {"errormap", "--out", (dir_ / "big").string(), "--beacons", "config1", "--sigma-deg",
-       "0.01,0.1", "--area=0,0.0005,-4,4", "--step", "0.0005", "--trials", "65536", "--threads",
+       "0.01,0.1", "--area=0,0.0045,-4,4", "--step", "0.0005", "--trials", "65536", "--threads",
        "1", "--no-plots"},
       "Ctrl-C stops", SIGINT, dir_);
   ASSERT_TRUE(job.printed) << job.err;
   EXPECT_THAT(job.err, ::testing::ContainsRegex(
                            "totalsim errormap: about [0-9]+ (d|h|min) [0-9]+ (h|min|s) for "
-                           "4.19e\\+09 triangulations"));
+                           "2.1e\\+10 triangulations"));
   EXPECT_EQ(job.signal, SIGINT);
 }
 
