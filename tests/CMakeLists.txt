@@ -1,15 +1,19 @@
-# totalsim_test(name SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, discovered by ctest.
-# Tests mirror the source tree: tests/<component>/<file>_test.cpp tests <component>/<file>.*.
-function(totalsim_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+# Test code itself is not optimized much: its compile time is mostly code generation for the
+# GoogleTest macros (a precompiled header saved nothing measurable), and only the libraries'
+# optimization level matters for speed and for the results (see README, determinism).
+# -O0 compiles a test file in about 60 % of the time of -O1 under the sanitizers, 80 % without.
+function(_totalsim_test_target name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} totalsim_test_support GTest::gtest_main GTest::gmock
                                         totalsim_warnings)
-  # Test code itself is not optimized much: its compile time is mostly code generation for the
-  # GoogleTest macros (a precompiled header saved nothing measurable), and only the libraries'
-  # optimization level matters for speed and for the results (see README, determinism).
-  # -O0 compiles a test file in about 60 % of the time of -O1 under the sanitizers, 80 % without.
   target_compile_options(${name} PRIVATE -O0)
+endfunction()
+
+# totalsim_test(name SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, discovered by ctest.
+function(totalsim_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  _totalsim_test_target(${name} SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS})
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
@@ -17,16 +21,63 @@ function(totalsim_test name)
                        PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-# totalsim_tests_in_directory(DEPS ... [LABELS ...]): every *_test.cpp of the calling folder
-# becomes its own test binary, named <folder>_<file> (tests/localization/total_test.cpp ->
-# localization_total_test).
+# The test suites (first argument of TEST, TEST_F, TEST_P, TYPED_TEST) that source defines, as a
+# GoogleTest filter: "Suite.*:*/Suite.*" for each (the second form names parameterized tests).
+function(_totalsim_suite_filter source out_var)
+  file(STRINGS ${source} _lines REGEX "^(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)\\(")
+  set(_suites "")
+  foreach(line ${_lines})
+    string(REGEX REPLACE "^[A-Z_]+\\( *([A-Za-z0-9_]+) *,.*" "\\1" _suite "${line}")
+    list(APPEND _suites ${_suite})
+  endforeach()
+  list(REMOVE_DUPLICATES _suites)
+  if(NOT _suites)
+    message(FATAL_ERROR "${source}: defines no TEST, TEST_F or TEST_P at the start of a line")
+  endif()
+  set(_filter "")
+  foreach(suite ${_suites})
+    list(APPEND _filter "${suite}.*" "*/${suite}.*")
+  endforeach()
+  list(JOIN _filter ":" _filter)
+  set(${out_var} "${_filter}" PARENT_SCOPE)
+  set(${out_var}_suites "${_suites}" PARENT_SCOPE)
+endfunction()
+
+# totalsim_tests_in_directory(DEPS ... [LABELS ...]): every *_test.cpp of the calling folder,
+# compiled into ONE test binary <folder>_tests, in unity batches (the GoogleTest, Eigen and
+# project headers are parsed once per batch, not once per file: about a third of the test build).
+# ctest still names each test after its file, <folder>_<file>.<Suite>.<Test>
+# (tests/localization/total_test.cpp -> localization_total_test.TotalTest.*): each file's tests
+# are discovered with a filter on the suites it defines, and no two files may define the same
+# suite. File-local helpers must sit in an anonymous namespace with names unique in the folder.
+set(TOTALSIM_TEST_UNITY_BATCH 4 CACHE STRING
+    "test files compiled together in one unity batch (1: none)")
 function(totalsim_tests_in_directory)
   cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   get_filename_component(_folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  set(_target ${_folder}_tests)
+  _totalsim_test_target(${_target} SOURCES ${_sources} DEPS ${ARG_DEPS})
+  set_target_properties(${_target} PROPERTIES UNITY_BUILD ${TOTALSIM_UNITY_BUILD}
+                        UNITY_BUILD_BATCH_SIZE ${TOTALSIM_TEST_UNITY_BATCH})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  set(_seen "")
   foreach(source ${_sources})
     get_filename_component(_stem ${source} NAME_WE)
-    totalsim_test(${_folder}_${_stem} SOURCES ${source} DEPS ${ARG_DEPS} LABELS ${ARG_LABELS})
+    _totalsim_suite_filter(${source} _filter)
+    foreach(suite ${_filter_suites})
+      if(suite IN_LIST _seen)
+        message(FATAL_ERROR "${source}: test suite ${suite} is also defined by another file of "
+                            "${CMAKE_CURRENT_SOURCE_DIR}: give each file its own suites")
+      endif()
+    endforeach()
+    list(APPEND _seen ${_filter_suites})
+    gtest_discover_tests(${_target} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+                         TEST_PREFIX "${TOTALSIM_TEST_PREFIX}${_folder}_${_stem}."
+                         TEST_FILTER "${_filter}"
+                         PROPERTIES LABELS "${ARG_LABELS}")
   endforeach()
 endfunction()
 

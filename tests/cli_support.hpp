@@ -82,6 +82,14 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   return text.str();
 }
 
+/// The lines of text, split at '\n' (the last one may be cut short).
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
 /// Replaces (or creates) a file with text, byte for byte.
 inline void WriteFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

@@ -20,7 +20,7 @@ using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 
 /// Three beacons bunched on a 1.5 m circle, a disc-shaped workspace (a square here, smaller
 /// than the circle), a short run for --validate. Line numbers matter.
-constexpr const char* kScenario =
+constexpr const char* kPlaceScenario =
     "name: place_cli\n"                                                       // 1
     "duration_s: 1\n"                                                         // 2
     "arena: {size_m: [4, 4]}\n"                                               // 3
@@ -43,7 +43,7 @@ nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(Rea
 TEST(PlaceCliTest, WritesARunnableScenarioReportsAndPictures) {
   const TempDir tmp;
   const fs::path input = tmp.path() / "in.yaml";
-  WriteFile(input, kScenario);
+  WriteFile(input, kPlaceScenario);
   const fs::path out = tmp.path() / "out";
   const CliResult r = RunCli({"place", input.string(), "--out", out.string(), "--max-evals", "80",
                               "--validate", "1", "--threads", "2"});
@@ -75,7 +75,7 @@ TEST(PlaceCliTest, WritesARunnableScenarioReportsAndPictures) {
 TEST(PlaceCliTest, SameSeedSameLayoutForAnyThreadCount) {
   const TempDir tmp;
   const fs::path input = tmp.path() / "in.yaml";
-  WriteFile(input, kScenario);
+  WriteFile(input, kPlaceScenario);
   std::vector<std::string> placed;
   for (const char* threads : {"1", "2"}) {
     const fs::path out = tmp.path() / (std::string("t") + threads);
@@ -91,7 +91,7 @@ TEST(PlaceCliTest, SameSeedSameLayoutForAnyThreadCount) {
 TEST(PlaceCliTest, NeverReplacesAFileItDidNotWrite) {
   const TempDir tmp;
   const fs::path input = tmp.path() / "in.yaml";
-  WriteFile(input, kScenario);
+  WriteFile(input, kPlaceScenario);
   const fs::path out = tmp.path() / "out";
   fs::create_directories(out);
   WriteFile(out / "placement.yaml", "mine\n");
@@ -107,7 +107,7 @@ TEST(PlaceCliTest, RefusesToReplaceItsInput) {
   const TempDir tmp;
   const fs::path out = tmp.path() / "out";
   const fs::path input = tmp.path() / "in.yaml";
-  WriteFile(input, kScenario);
+  WriteFile(input, kPlaceScenario);
   ASSERT_EQ(RunCli({"place", input.string(), "--out", out.string(), "--max-evals", "10",
                     "--no-plots", "-q"})
                 .exit_code,
@@ -123,14 +123,14 @@ TEST(PlaceCliTest, RefusesToReplaceItsInput) {
 TEST(PlaceCliTest, BadInputExitsTwoWithFileLineAndKey) {
   const TempDir tmp;
   const fs::path input = tmp.path() / "in.yaml";
-  std::string text = kScenario;
+  std::string text = kPlaceScenario;
   text.replace(text.find("starts: 8"), 9, "starts: 0");
   WriteFile(input, text);
   const CliResult r = RunCli({"place", input.string(), "--out", (tmp.path() / "o").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr(input.string() + ":15"));
   EXPECT_THAT(r.err, HasSubstr("place.starts: 0 is out of range [1, 100000]"));
-  WriteFile(input, kScenario);
+  WriteFile(input, kPlaceScenario);
   const CliResult beacons =
       RunCli({"place", input.string(), "--out", (tmp.path() / "o").string(), "--beacons", "2"});
   EXPECT_EQ(beacons.exit_code, 2);

@@ -234,14 +234,6 @@ TEST_F(RenderCliTest, BadRenderSectionNamesTheKey) {
   EXPECT_THAT(unrendered.err, Not(HasSubstr("render.snapshots")));
 }
 
-/// The lines of text, split at '\n' (the last one may be cut short).
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 std::string Join(const std::vector<std::string>& lines) {
   std::string text;
   for (const std::string& line : lines) text += line + "\n";

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "test_numbers.hpp"
 #include "test_tolerances.hpp"
 
 namespace {
@@ -38,7 +39,7 @@ using namespace totalsim::testing;  // NOLINT(google-build-using-namespace)
 constexpr double kMaxSpreadM = 6.0;
 constexpr double kPositionTolM = totalsim::test::kPositionTolRel * kMaxSpreadM;
 constexpr double kHeadingTolRad = totalsim::test::kHeadingTolRad;
-constexpr double kPi = 3.14159265358979323846;
+using totalsim::test::kPi;
 
 /// One parsed output row; empty fields are NaN.
 struct OutRow {

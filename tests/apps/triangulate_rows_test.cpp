@@ -15,6 +15,7 @@
 
 #include "core/geometry.hpp"
 #include "localization/total.hpp"
+#include "test_numbers.hpp"
 #include "test_tolerances.hpp"
 
 namespace {
@@ -29,12 +30,12 @@ using totalsim::app::RowTriangulator;
 using totalsim::localization::BeaconTriplet;
 using totalsim::localization::TriangulationStatus;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr std::array<double, 6> kRegular{0.0, 1.0, -0.866, -0.5, 0.866, -0.5};
-const BeaconTriplet kRegularBeacons{Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.866, -0.5),
-                                    Eigen::Vector2d(0.866, -0.5)};
+using totalsim::test::kPi;
+constexpr std::array<double, 6> kRowsRegular{0.0, 1.0, -0.866, -0.5, 0.866, -0.5};
+const BeaconTriplet kRowsRegularBeacons{Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.866, -0.5),
+                                        Eigen::Vector2d(0.866, -0.5)};
 // The regular layout fits in a 2 m square: spread below 2 m.
-constexpr double kPositionTolM = totalsim::test::kPositionTolRel * 2.0;
+constexpr double kRowsPositionTolM = totalsim::test::kPositionTolRel * 2.0;
 
 struct Line {
   std::string text;
@@ -73,7 +74,7 @@ std::string Row(const std::array<double, 3>& phi) {
 
 RowTriangulator SharedRegular() {
   RowSettings settings;
-  settings.beacons = kRegular;
+  settings.beacons = kRowsRegular;
   return RowTriangulator(settings);
 }
 
@@ -149,7 +150,8 @@ TEST(RowTriangulatorTest, OverLongLinesAreInvalidAndNameTheLimit) {
                            3)
                   .skipped);
   // The limit itself is accepted: a row padded with blanks to exactly kMaxLineBytes.
-  std::string padded = Row(totalsim::localization::ExactBearings(kRegularBeacons, {{0.2, 0.1}, 0.3}));
+  std::string padded =
+      Row(totalsim::localization::ExactBearings(kRowsRegularBeacons, {{0.2, 0.1}, 0.3}));
   padded.append(kMaxLineBytes - padded.size(), ' ');
   EXPECT_EQ(ProcessText(rows, padded).result.status, TriangulationStatus::kOk);
 }
@@ -157,7 +159,7 @@ TEST(RowTriangulatorTest, OverLongLinesAreInvalidAndNameTheLimit) {
 TEST(RowTriangulatorTest, BinaryBytesAreInvalidAndQuotedPrintably) {
   const RowTriangulator rows = SharedRegular();
   const std::string good =
-      Row(totalsim::localization::ExactBearings(kRegularBeacons, {{0.3, -0.4}, 0.25}));
+      Row(totalsim::localization::ExactBearings(kRowsRegularBeacons, {{0.3, -0.4}, 0.25}));
   struct Case {
     std::string text;
     std::string message;
@@ -223,14 +225,14 @@ TEST(RowTriangulatorTest, MultiplesOfAFullTurnAreRemovedExactly) {
   // bigger bearing allows (ulp(6e6) = 9e-10 rad, far below the tolerance; ulp(6e12) = 1e-3).
   const RowTriangulator rows = SharedRegular();
   const totalsim::Pose2 truth{{0.4, -0.3}, 1.1};
-  const auto phi = totalsim::localization::ExactBearings(kRegularBeacons, truth);
+  const auto phi = totalsim::localization::ExactBearings(kRowsRegularBeacons, truth);
   for (const double turns : {1.0, -3.0, 1e6}) {
     const std::array<double, 3> shifted{phi[0] + 2.0 * kPi * turns, phi[1],
                                         phi[2] - 2.0 * kPi * turns};
     const RowOutcome outcome = ProcessText(rows, Row(shifted));
     ASSERT_EQ(outcome.result.status, TriangulationStatus::kOk) << turns;
     const double ulp = std::nextafter(std::abs(shifted[0]), HUGE_VAL) - std::abs(shifted[0]);
-    const double tol = kPositionTolM + 64.0 * ulp;  // 1/|D| * spread^2 is ~1 here
+    const double tol = kRowsPositionTolM + 64.0 * ulp;  // 1/|D| * spread^2 is ~1 here
     EXPECT_NEAR(outcome.result.p_WB.x(), truth.p.x(), tol) << turns;
     EXPECT_NEAR(outcome.result.p_WB.y(), truth.p.y(), tol) << turns;
     EXPECT_NEAR(outcome.result.theta_WB, truth.theta, tol) << turns;
@@ -270,8 +272,8 @@ TEST(RowTriangulatorTest, AbsurdBeaconsPerRow) {
     const RowOutcome outcome = ProcessText(rows, text);
     if (scale < 1e-154 && outcome.result.status == TriangulationStatus::kDegenerate) continue;
     ASSERT_EQ(outcome.result.status, TriangulationStatus::kOk) << scale;
-    EXPECT_NEAR(outcome.result.p_WB.x() / scale, 0.2, kPositionTolM) << scale;
-    EXPECT_NEAR(outcome.result.p_WB.y() / scale, 0.1, kPositionTolM) << scale;
+    EXPECT_NEAR(outcome.result.p_WB.x() / scale, 0.2, kRowsPositionTolM) << scale;
+    EXPECT_NEAR(outcome.result.p_WB.y() / scale, 0.1, kRowsPositionTolM) << scale;
     EXPECT_NEAR(outcome.result.theta_WB, -2.0, totalsim::test::kHeadingTolRad) << scale;
     EXPECT_TRUE(std::isfinite(outcome.result.inv_abs_d)) << scale;
   }
@@ -279,9 +281,9 @@ TEST(RowTriangulatorTest, AbsurdBeaconsPerRow) {
 
 TEST(RowTriangulatorTest, SettingsReachTheSolver) {
   const totalsim::Pose2 truth{{-0.5, 0.7}, 2.5};
-  const auto ccw = totalsim::localization::ExactBearings(kRegularBeacons, truth);
+  const auto ccw = totalsim::localization::ExactBearings(kRowsRegularBeacons, truth);
   RowSettings settings;
-  settings.beacons = kRegular;
+  settings.beacons = kRowsRegular;
   settings.degrees = true;
   settings.clockwise = true;
   const RowTriangulator rows(settings);
@@ -289,8 +291,8 @@ TEST(RowTriangulatorTest, SettingsReachTheSolver) {
                                      -totalsim::RadToDeg(ccw[2])};
   const RowOutcome outcome = ProcessText(rows, Row(cw_deg));
   ASSERT_EQ(outcome.result.status, TriangulationStatus::kOk);
-  EXPECT_NEAR(outcome.result.p_WB.x(), truth.p.x(), kPositionTolM);
-  EXPECT_NEAR(outcome.result.p_WB.y(), truth.p.y(), kPositionTolM);
+  EXPECT_NEAR(outcome.result.p_WB.x(), truth.p.x(), kRowsPositionTolM);
+  EXPECT_NEAR(outcome.result.p_WB.y(), truth.p.y(), kRowsPositionTolM);
   EXPECT_NEAR(outcome.result.theta_WB, truth.theta, totalsim::test::kHeadingTolRad);
   EXPECT_EQ(rows.columns(), 3u);
   EXPECT_EQ(RowTriangulator(RowSettings{}).columns(), 9u);
@@ -347,7 +349,7 @@ TEST(TriangulateRowsFuzzRegressionTest, BearingsNoPoseProducesGiveTheLineSolutio
   const RowOutcome outcome = ProcessText(rows, "1.5707963267948966,1.5707963267948966,0.3", 2);
   ASSERT_EQ(outcome.result.status, TriangulationStatus::kOk);
   const auto back = totalsim::localization::ExactBearings(
-      kRegularBeacons, {outcome.result.p_WB, outcome.result.theta_WB});
+      kRowsRegularBeacons, {outcome.result.p_WB, outcome.result.theta_WB});
   const std::array<double, 3> given{1.5707963267948966, 1.5707963267948966, 0.3};
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(std::remainder(back[i] - given[i], kPi), 0.0, 1e-12) << i;

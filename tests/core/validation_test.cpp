@@ -5,11 +5,13 @@
 #include <limits>
 #include <string>
 
+#include "test_numbers.hpp"
+
 namespace totalsim {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using totalsim::test::kInf;
+using totalsim::test::kNaN;
 
 /// The error RequireInRange throws, or a ValidationError with an empty field when none.
 ValidationError RangeError(double value, double lo, double hi, bool lo_open, bool hi_open) {

@@ -7,12 +7,13 @@
 #include <string>
 
 #include "core/validation.hpp"
+#include "test_numbers.hpp"
 
 namespace totalsim {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using totalsim::test::kInf;
+using totalsim::test::kNaN;
 
 /// The field path of the error Validate() throws, or "" when it accepts.
 template <typename Config>

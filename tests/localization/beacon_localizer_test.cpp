@@ -15,12 +15,13 @@
 #include <vector>
 
 #include "core/validation.hpp"
+#include "test_numbers.hpp"
 
 namespace totalsim::localization {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using totalsim::test::kInf;
+using totalsim::test::kNaN;
 
 // Sample standard deviations of N ~ 10^4 correlated fixes (each bearing enters three of
 // them) are good to about 2 %; the first-order propagation J Sigma J^T neglects terms of

@@ -9,10 +9,12 @@
 #include <limits>
 #include <vector>
 
+#include "test_numbers.hpp"
+
 namespace totalsim::localization {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using totalsim::test::kNaN;
 
 /// A map of nx x ny cells over the given grid, every statistic 0 and ok_fraction 1.
 ErrorMap HandMap(const GridSpec& grid, std::size_t nx, std::size_t ny, const BeaconTriplet& p_WBi) {

@@ -15,11 +15,12 @@
 #include "core/geometry.hpp"
 #include "localization/total.hpp"
 #include "core/validation.hpp"
+#include "test_numbers.hpp"
 
 namespace totalsim::localization {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using totalsim::test::kNaN;
 
 // Tolerances of the statistical comparisons, in standard errors: the runs are seeded, so a test
 // either always passes or always fails; 4 standard errors make a wrong failure of any one of

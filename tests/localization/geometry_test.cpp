@@ -8,13 +8,14 @@
 #include <limits>
 #include <random>
 
+#include "test_numbers.hpp"
 #include "test_tolerances.hpp"
 
 namespace totalsim {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using totalsim::test::kInf;
+using totalsim::test::kNaN;
 
 bool BitEqual(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);

@@ -8,11 +8,13 @@
 #include <optional>
 #include <stdexcept>
 
+#include "test_numbers.hpp"
+
 namespace totalsim::localization {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using totalsim::test::kNaN;
+using totalsim::test::kPi;
 
 // X_OB(t) = ((t, 2t), 0.3 t): linear in t, so the interpolation is exact up to rounding.
 Pose2 LinearPose(double t_s) { return Pose2{{t_s, 2.0 * t_s}, 0.3 * t_s}; }

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/validation.hpp"
+#include "test_numbers.hpp"
 
 namespace totalsim::localization {
 namespace {
@@ -107,7 +108,7 @@ TEST(PoseEkfTest, MahalanobisOfADiagonalCase) {
 }
 
 TEST(PoseEkfTest, NonFiniteInputsLeaveTheStateUnchanged) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  using totalsim::test::kNaN;
   PoseEkf ekf;
   const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() * 0.01;
   ASSERT_TRUE(ekf.Reset(Pose2{{1.0, 2.0}, 0.3}, P));

@@ -13,13 +13,14 @@
 #include "core/geometry.hpp"
 #include "localization/total.hpp"
 #include "localization/triangulation_fixtures.hpp"
+#include "test_numbers.hpp"
 #include "test_tolerances.hpp"
 
 namespace totalsim::localization {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using totalsim::test::kInf;
+using totalsim::test::kNaN;
 
 using testing::AngleDist;
 using testing::Spread;

@@ -3,6 +3,6 @@
 totalsim_tests_in_directory(DEPS totalsim_render)
 # A build configured for both back ends (the default) must have both: their tests then fail
 # rather than skip when a library is missing. A build configured without one skips its tests.
-if(TOTALSIM_WITH_OSMESA AND TOTALSIM_WITH_EGL AND TARGET render_offscreen_context_test)
-  target_compile_definitions(render_offscreen_context_test PRIVATE TOTALSIM_EXPECT_ALL_BACKENDS=1)
+if(TOTALSIM_WITH_OSMESA AND TOTALSIM_WITH_EGL)
+  target_compile_definitions(render_tests PRIVATE TOTALSIM_EXPECT_ALL_BACKENDS=1)
 endif()

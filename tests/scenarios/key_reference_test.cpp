@@ -23,15 +23,16 @@
 #include "core/geometry.hpp"
 #include "scenarios/scenario_loader.hpp"
 #include "scenarios/schema.hpp"
+#include "test_numbers.hpp"
 
 namespace totalsim::scenarios {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using totalsim::test::kInf;
 
 /// A roomy base: a 20 m arena, beacons 8 m out, the robot at the origin, a sensor and a render
 /// section, so that the ends of most ranges fit without touching anything else.
-constexpr const char* kBase =
+constexpr const char* kKeyBase =
     "duration_s: 10\n"
     "physics: {step_s: 0.001}\n"
     "arena:\n  size_m: [20, 20]\n"
@@ -43,7 +44,7 @@ constexpr const char* kBase =
     "controller:\n  waypoints: [[1, 0]]\n"
     "sensor: {rotation_hz: 10}\n"
     "render: {snapshots: [1, end]}\n";
-constexpr double kBaseStep_s = 0.001;
+constexpr double kKeyBaseStep_s = 0.001;
 
 /// Keys whose range is not an interval or a list of words, and why.
 const std::map<std::string, std::string>& ListedKeys() {
@@ -81,7 +82,7 @@ std::vector<Override> Adjustments(const std::string& key) {
   return {};
 }
 
-/// Values of the vectors in kBase (and of the obstacle added for obstacle keys), for keys whose
+/// Values of the vectors in kKeyBase (and of the obstacle added for obstacle keys), for keys whose
 /// range applies to each component.
 std::vector<std::string> VectorBase(const std::string& key) {
   if (key == "robot.chassis_size_m") return {"0.3", "0.24", "0.08"};
@@ -210,7 +211,7 @@ std::optional<double> ParseEnd(std::string token) {
   if (token == "pi") return kPi;
   if (token == "inf") return kInf;
   if (token == "-inf") return -kInf;
-  if (token == "1/physics.step_s") return 1.0 / kBaseStep_s;
+  if (token == "1/physics.step_s") return 1.0 / kKeyBaseStep_s;
   if (token.rfind("2^", 0) == 0) return std::ldexp(1.0, std::stoi(token.substr(2)));
   double v = 0.0;
   const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
@@ -271,10 +272,10 @@ std::string Text(double v) {
   return std::string(buffer, result.ptr);
 }
 
-/// The error of loading kBase with the overrides; "" when it loads.
-std::string LoadError(const std::vector<Override>& overrides) {
+/// The error of loading kKeyBase with the overrides; "" when it loads.
+std::string OverridesError(const std::vector<Override>& overrides) {
   try {
-    LoadScenarioString(kBase, "x.yaml", overrides);
+    LoadScenarioString(kKeyBase, "x.yaml", overrides);
   } catch (const ScenarioError& e) {
     return e.what();
   }
@@ -319,7 +320,7 @@ void CheckInterval(const Row& row, const Interval& range, const std::vector<Over
         component < 0 ? row.key : row.key + "[" + std::to_string(component) + "]";
     const auto refused = [&](double v, const char* what) {
       const std::string text = Text(v);
-      const std::string error = LoadError(Setting(row.key, component, text, base));
+      const std::string error = OverridesError(Setting(row.key, component, text, base));
       EXPECT_NE(error, "") << named << "=" << text << " (" << what << ") loads";
       if (error.empty()) return;
       EXPECT_TRUE(NamesKey(error, row.key)) << named << "=" << text << ": " << error;
@@ -335,7 +336,7 @@ void CheckInterval(const Row& row, const Interval& range, const std::vector<Over
         refused(end, side);
       } else {
         const std::string text = Text(end);
-        EXPECT_EQ(LoadError(Setting(row.key, component, text, base)), "")
+        EXPECT_EQ(OverridesError(Setting(row.key, component, text, base)), "")
             << named << "=" << text << " (the closed " << side << " end) is refused";
       }
       for (const double step : {std::max(std::abs(end), 1.0) * 1e-9, 1.0}) {
@@ -353,15 +354,15 @@ void CheckEnum(const Row& row, const std::vector<std::string>& words,
                const std::vector<Override>& base) {
   SCOPED_TRACE("README.md:" + std::to_string(row.line) + ": " + row.key + " in " + row.range);
   for (const std::string& word : words) {
-    EXPECT_EQ(LoadError(Setting(row.key, -1, word, base)), "") << row.key << "=" << word;
+    EXPECT_EQ(OverridesError(Setting(row.key, -1, word, base)), "") << row.key << "=" << word;
   }
-  const std::string error = LoadError(Setting(row.key, -1, "bogus", base));
+  const std::string error = OverridesError(Setting(row.key, -1, "bogus", base));
   EXPECT_TRUE(NamesKey(error, row.key)) << error;
   EXPECT_THAT(error, ::testing::HasSubstr("bogus"));
 }
 
 TEST(KeyReferenceTest, EveryDocumentedRangeIsTheAcceptedRange) {
-  ASSERT_EQ(LoadError({}), "") << "the base scenario loads";
+  ASSERT_EQ(OverridesError({}), "") << "the base scenario loads";
   const std::vector<Row> rows = ReadKeyTables();
   ASSERT_GT(rows.size(), 80u) << "the key tables were not found";
   std::set<std::string> seen;
@@ -434,12 +435,12 @@ TEST(KeyReferenceTest, EveryAndFramesEveryScaleWithTheDuration) {
   for (const auto& [key, lo] :
        {std::pair<std::string, double>{"render.every_s", 1e-3}, {"render.frames.every_s", 1e-4}}) {
     SCOPED_TRACE(key);
-    EXPECT_EQ(LoadError({{key, "0"}}), "");
-    EXPECT_EQ(LoadError({{key, Text(lo)}}), "");
-    EXPECT_EQ(LoadError({{key, "1e6"}}), "");
+    EXPECT_EQ(OverridesError({{key, "0"}}), "");
+    EXPECT_EQ(OverridesError({{key, Text(lo)}}), "");
+    EXPECT_EQ(OverridesError({{key, "1e6"}}), "");
     for (const std::string& bad :
          {Text(lo * (1 - 1e-9)), std::string("1000000.001"), std::string("-1e-9")}) {
-      const std::string error = LoadError({{key, bad}});
+      const std::string error = OverridesError({{key, bad}});
       EXPECT_TRUE(NamesKey(error, key)) << key << "=" << bad << ": " << error;
     }
   }

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "test_numbers.hpp"
+
 namespace totalsim::scenarios {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using totalsim::test::kPi;
 
 TEST(ErrorStats, EmptyIsNaNWithNoSamples) {
   const ErrorStats s;

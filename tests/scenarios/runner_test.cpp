@@ -393,7 +393,7 @@ TEST_F(RunnerTest, ATeleportIsNeitherTravelNorSpeed) {
   EXPECT_LT(summary.distance_travelled_m, 0.01) << "but did not travel";
 }
 
-TEST(RunOutputTest, TemporaryNamesAndStaleRemoval) {
+TEST(RunnerFilesTest, TemporaryNamesAndStaleRemoval) {
   EXPECT_EQ(TemporaryFileOwner(".trajectory.csv.tmp-1234"), 1234);
   EXPECT_EQ(TemporaryFileOwner("snapshot_001.000s.png.tmp-77"), 77);
   EXPECT_EQ(TemporaryFileOwner("trajectory.csv"), -1);
@@ -424,7 +424,7 @@ TEST(RunOutputTest, TemporaryNamesAndStaleRemoval) {
   EXPECT_EQ(RemoveStaleTemporaries(tmp.path() / "missing"), 0);
 }
 
-TEST(RunOutputTest, NumbersRoundTrip) {
+TEST(RunnerFilesTest, NumbersRoundTrip) {
   for (double v : {0.1, -1.0 / 3.0, 1e-300, 6.02214076e23, 0.0, -0.0}) {
     std::string text;
     AppendNumber(text, v);

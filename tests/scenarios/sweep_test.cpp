@@ -22,17 +22,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using totalsim::testing::Lines;
 using totalsim::testing::ReadFile;
 using totalsim::testing::WriteFile;
 
 const fs::path kScenario = fs::path(TOTALSIM_SOURCE_DIR) / "scenarios" / "square_loop.yaml";
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 class SweepTest : public ::testing::Test {
  protected:

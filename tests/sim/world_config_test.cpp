@@ -6,11 +6,12 @@
 #include <string>
 
 #include "core/validation.hpp"
+#include "test_numbers.hpp"
 
 namespace totalsim::sim {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using totalsim::test::kNaN;
 
 /// The message of the error Validate() throws (its field in *field), or "" when it accepts.
 std::string Error(const PhysicsParams& p, std::string* field = nullptr) {
