@@ -24,6 +24,10 @@ inline double WrapToPi(double angle_rad) {
   return a;
 }
 
+/// The symmetric part of a 3x3 matrix, (M + M^T) / 2: keeps a covariance symmetric against
+/// rounding after products such as F P F^T.
+inline Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& M) { return 0.5 * (M + M.transpose()); }
+
 /// A planar pose of frame B in frame A: position p_AB (m) and heading theta_AB (rad).
 struct Pose2 {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();

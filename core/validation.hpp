@@ -44,6 +44,17 @@ inline std::string FormatValue(double v) {
                             : std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
 }
+
+/// A point as "(x, y)", each coordinate as FormatValue writes it. P has x() and y().
+template <typename P>
+std::string FormatPoint(const P& p) {
+  std::string text = "(";  // appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  text += FormatValue(p.x());
+  text += ", ";
+  text += FormatValue(p.y());
+  text += ")";
+  return text;
+}
 }  // namespace detail
 
 /// Throws unless value is finite and in the interval; lo_open/hi_open select ( or [.

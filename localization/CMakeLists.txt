@@ -16,3 +16,6 @@ set_source_files_properties(error_map.cpp PROPERTIES COMPILE_OPTIONS
 if(TOTALSIM_SANITIZE)
   set_property(SOURCE total.cpp total_batch.cpp error_map.cpp APPEND PROPERTY COMPILE_OPTIONS -O2)
 endif()
+# ToTal's kernels (target clones with FMA) are compiled each on its own, never in a unity batch:
+# their code, and so every trajectory, must not depend on what else a batch holds.
+set_source_files_properties(total.cpp total_batch.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

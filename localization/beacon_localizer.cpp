@@ -16,8 +16,6 @@ namespace {
 // per cent; each refinement shrinks that error by the same factor.
 constexpr int kCompensationRefinements = 2;
 
-Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& M) { return 0.5 * (M + M.transpose()); }
-
 // Validates before any member is built from the parameters (the buffer allocates).
 const LocalizerParams& Validated(const LocalizerParams& params) {
   params.Validate();

@@ -18,8 +18,6 @@ Eigen::Matrix2d Rotation(double theta) {
 
 bool IsFinite(const Pose2& X) { return X.p.allFinite() && std::isfinite(X.theta); }
 
-Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& M) { return 0.5 * (M + M.transpose()); }
-
 }  // namespace
 
 void OdometryNoise::Validate() const {

@@ -7,8 +7,6 @@
 namespace totalsim::localization {
 namespace {
 
-Eigen::Matrix3d Symmetrized(const Eigen::Matrix3d& M) { return 0.5 * (M + M.transpose()); }
-
 Eigen::Vector3d PoseVector(const TriangulationResult& r) {
   return {r.p_WB.x(), r.p_WB.y(), r.theta_WB};
 }

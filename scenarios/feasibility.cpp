@@ -32,15 +32,6 @@ std::string Mm(double v) { return detail::FormatValue(std::round(v * 1000.0) / 1
 /// A number the user wrote, as read back ("1.99").
 std::string Value(double v) { return detail::FormatValue(v); }
 
-std::string Point(const Eigen::Vector2d& p) {
-  std::string text = "(";
-  text += Value(p.x());
-  text += ", ";
-  text += Value(p.y());
-  text += ")";
-  return text;
-}
-
 /// Radius of the disc about p that holds every part of the footprint.
 double BoundingRadius(const RobotFootprint& f, const Eigen::Vector2d& p) {
   double r = 0.0;
@@ -77,7 +68,7 @@ bool Overlaps(const RobotFootprint& f, const Disc& c) {
 
 std::string DescribeBeacon(const BeaconConfig& b, std::size_t index) {
   return "beacon " + std::to_string(b.id) + " (beacons[" + std::to_string(index) + "] at " +
-         Point(b.p_W) + ", radius " + Value(b.radius_m) + " m)";
+         detail::FormatPoint(b.p_W) + ", radius " + Value(b.radius_m) + " m)";
 }
 
 }  // namespace
@@ -165,10 +156,10 @@ Disc CylinderFootprint(const ObstacleConfig& cylinder) {
 
 std::string DescribeObstacle(const ObstacleConfig& o) {
   if (o.type == ObstacleConfig::Type::kCylinder) {
-    return "cylinder at " + Point(o.p_W) + ", radius " + Value(o.radius_m) + " m";
+    return "cylinder at " + detail::FormatPoint(o.p_W) + ", radius " + Value(o.radius_m) + " m";
   }
-  return "box at " + Point(o.p_W) + ", " + Value(o.size_m.x()) + " x " + Value(o.size_m.y()) +
-         " m, yaw " + Mm(RadToDeg(o.yaw_rad)) + " deg";
+  return "box at " + detail::FormatPoint(o.p_W) + ", " + Value(o.size_m.x()) + " x " +
+         Value(o.size_m.y()) + " m, yaw " + Mm(RadToDeg(o.yaw_rad)) + " deg";
 }
 
 FootprintChecker::FootprintChecker(const robot::RobotParams& robot, const ArenaConfig& arena,
@@ -220,8 +211,8 @@ std::optional<std::size_t> FootprintChecker::ObstacleOverlapping(const Disc& dis
 
 std::optional<std::string> FootprintChecker::Conflict(const Pose2& X_WB) const {
   const RobotFootprint footprint = FootprintAt(robot_, X_WB);
-  const std::string where = "the robot's footprint at " + Point(X_WB.p) + ", heading " +
-                            Mm(RadToDeg(X_WB.theta)) + " deg, ";
+  const std::string where = "the robot's footprint at " + detail::FormatPoint(X_WB.p) +
+                            ", heading " + Mm(RadToDeg(X_WB.theta)) + " deg, ";
   const std::string robot = " (chassis " + Value(robot_.chassis_size_m.x()) + " x " +
                             Value(robot_.chassis_size_m.y()) + " m with wheels)";
 
@@ -278,8 +269,8 @@ void ValidateFeasibility(const Scenario& s) {
   for (std::size_t i = 0; i < s.beacons.size(); ++i) {
     const BeaconConfig& b = s.beacons[i];
     const std::string field = "beacons[" + std::to_string(i) + "].p_W";
-    const std::string self = "beacon " + std::to_string(b.id) + " at " + Point(b.p_W) +
-                             ", radius " + Value(b.radius_m) + " m, ";
+    const std::string self = "beacon " + std::to_string(b.id) + " at " +
+                             detail::FormatPoint(b.p_W) + ", radius " + Value(b.radius_m) + " m, ";
     for (std::size_t j = 0; j < i; ++j) {
       const BeaconConfig& other = s.beacons[j];
       const double distance = (b.p_W - other.p_W).norm();

@@ -24,7 +24,8 @@
 namespace totalsim::scenarios {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// A value not computed (yet, or at all: no point covered).
+constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
 using Clock = std::chrono::steady_clock;
 
 /// Headings (deg) at which the default workspace tries the robot's footprint.
@@ -230,7 +231,8 @@ LayoutQuality PlacementProblem::Evaluate(const std::vector<BeaconConfig>& beacon
                                          bool keep_map, int monte_carlo_trials,
                                          std::uint64_t seed) const {
   LayoutQuality q;
-  q.position_std_percentile_m = q.heading_std_percentile_rad = q.median_position_std_m = kNaN;
+  q.position_std_percentile_m = q.heading_std_percentile_rad = q.median_position_std_m =
+      kNotComputed;
   const PlaceConfig& place = scenario_.place;
   // Feasibility of the beacons themselves: separation, obstacles.
   double violation_m = 0.0;
@@ -289,8 +291,8 @@ LayoutQuality PlacementProblem::Evaluate(const std::vector<BeaconConfig>& beacon
     return q;
   }
 
-  std::vector<double> position_std(points_.size(), kNaN);
-  std::vector<double> heading_std(points_.size(), kNaN);
+  std::vector<double> position_std(points_.size(), kNotComputed);
+  std::vector<double> heading_std(points_.size(), kNotComputed);
   std::vector<Eigen::Vector2d> visible;
   visible.reserve(beacons.size());
   std::size_t uncovered = 0;
@@ -446,7 +448,7 @@ PlaceResult OptimizePlacement(const PlacementProblem& problem, const PlaceOption
   for (auto& u : sample_u) {
     for (double& v : u) v = uniform(rng);
   }
-  std::vector<double> global_values(1 + samples, kNaN);
+  std::vector<double> global_values(1 + samples, kNotComputed);
   std::vector<char> global_done(1 + samples, 0);
   RunParallel(
       1 + samples, threads,

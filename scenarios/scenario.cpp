@@ -32,15 +32,6 @@ void RequirePositive(const std::string& field, const std::optional<double>& valu
   if (value) RequireInRange(field, *value, 0.0, kInf, /*lo_open=*/true, /*hi_open=*/true);
 }
 
-std::string Point(const Eigen::Vector2d& p) {
-  std::string text = "(";  // appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on that
-  text += detail::FormatValue(p.x());
-  text += ", ";
-  text += detail::FormatValue(p.y());
-  text += ")";
-  return text;
-}
-
 /// Throws unless p lies inside the inner rectangle of the arena (walls excluded).
 void RequireInsideArena(const std::string& field, const Eigen::Vector2d& p,
                         const ArenaConfig& arena) {
@@ -48,19 +39,19 @@ void RequireInsideArena(const std::string& field, const Eigen::Vector2d& p,
   RequireFinite(field + ".y", p.y());
   const Eigen::Vector2d half = 0.5 * arena.size_m;
   if (std::abs(p.x()) < half.x() && std::abs(p.y()) < half.y()) return;
-  throw ValidationError(field, field + ": " + Point(p) + " is outside the arena, x in (" +
-                                   detail::FormatValue(-half.x()) + ", " +
-                                   detail::FormatValue(half.x()) + "), y in (" +
-                                   detail::FormatValue(-half.y()) + ", " +
-                                   detail::FormatValue(half.y()) + ")");
+  throw ValidationError(field,
+                        field + ": " + detail::FormatPoint(p) + " is outside the arena, x in (" +
+                            detail::FormatValue(-half.x()) + ", " + detail::FormatValue(half.x()) +
+                            "), y in (" + detail::FormatValue(-half.y()) + ", " +
+                            detail::FormatValue(half.y()) + ")");
 }
 
 /// Throws unless both coordinates of p are within kMaxCoordinate of the origin.
 void RequireNearOrigin(const std::string& field, const Eigen::Vector2d& p) {
   if (std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate) return;
   const std::string bound = detail::FormatValue(kMaxCoordinate);
-  throw ValidationError(field, field + ": " + Point(p) + " is out of range, x and y in [-" + bound +
-                                   ", " + bound + "]");
+  throw ValidationError(field, field + ": " + detail::FormatPoint(p) +
+                                   " is out of range, x and y in [-" + bound + ", " + bound + "]");
 }
 
 /// A heading given in degrees (field names the _deg key), stored in radians.

@@ -35,6 +35,8 @@
 #include "scenarios/run_output.hpp"
 
 namespace totalsim::app {
+// Its own namespace: the command files are compiled together in unity batches.
+namespace errormap_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -441,8 +443,11 @@ int Run(const Args& args) {
 }
 
 }  // namespace
+}  // namespace errormap_command
 
 Command AddErrormapCommand(CLI::App& root) {
+  using namespace errormap_command;  // NOLINT(google-build-using-namespace): this command's own
+                                     // helpers
   auto args = std::make_shared<Args>();
   Command command;
   CLI::App* app = root.add_subcommand(

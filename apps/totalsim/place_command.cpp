@@ -33,6 +33,8 @@
 
 
 namespace totalsim::app {
+// Its own namespace: the command files are compiled together in unity batches.
+namespace place_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -662,8 +664,11 @@ int Run(const Args& args) {
 }
 
 }  // namespace
+}  // namespace place_command
 
 Command AddPlaceCommand(CLI::App& root) {
+  using namespace place_command;  // NOLINT(google-build-using-namespace): this command's own
+                                  // helpers
   auto args = std::make_shared<Args>();
   Command command;
   CLI::App* app = root.add_subcommand(

@@ -29,6 +29,8 @@
 #include "scenarios/trajectory_columns.hpp"
 
 namespace totalsim::app {
+// Its own namespace: the command files are compiled together in unity batches.
+namespace render_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -449,8 +451,11 @@ int Render(const RenderArgs& args) {
 }
 
 }  // namespace
+}  // namespace render_command
 
 Command AddRenderCommand(CLI::App& root) {
+  using namespace render_command;  // NOLINT(google-build-using-namespace): this command's own
+                                   // helpers
   auto args = std::make_shared<RenderArgs>();
   Command command;
   command.app = root.add_subcommand(

@@ -24,6 +24,8 @@
 #include "scenarios/scenario_loader.hpp"
 
 namespace totalsim::app {
+// Its own namespace: the command files are compiled together in unity batches.
+namespace run_command {
 namespace {
 
 struct RunArgs {
@@ -205,8 +207,10 @@ int Run(const RunArgs& args) {
 }
 
 }  // namespace
+}  // namespace run_command
 
 Command AddRunCommand(CLI::App& root) {
+  using namespace run_command;  // NOLINT(google-build-using-namespace): this command's own helpers
   auto args = std::make_shared<RunArgs>();
   Command command;
   command.app = root.add_subcommand(

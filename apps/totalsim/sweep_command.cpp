@@ -17,6 +17,8 @@
 #include "scenarios/sweep.hpp"
 
 namespace totalsim::app {
+// Its own namespace: the command files are compiled together in unity batches.
+namespace sweep_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -177,8 +179,11 @@ int RunMergeCommand(const MergeArgs& args) {
 }
 
 }  // namespace
+}  // namespace sweep_command
 
 Command AddSweepCommand(CLI::App& root) {
+  using namespace sweep_command;  // NOLINT(google-build-using-namespace): this command's own
+                                  // helpers
   auto args = std::make_shared<SweepArgs>();
   Command command;
   command.app = root.add_subcommand(
@@ -223,6 +228,8 @@ Command AddSweepCommand(CLI::App& root) {
 }
 
 Command AddMergeCommand(CLI::App& root) {
+  using namespace sweep_command;  // NOLINT(google-build-using-namespace): this command's own
+                                  // helpers
   auto args = std::make_shared<MergeArgs>();
   Command command;
   command.app = root.add_subcommand(

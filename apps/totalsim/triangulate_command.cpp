@@ -20,6 +20,8 @@
 #include "localization/total.hpp"
 
 namespace totalsim::app {
+// Its own namespace: the command files are compiled together in unity batches.
+namespace triangulate_command {
 namespace {
 
 using localization::BearingTriplet;
@@ -239,10 +241,13 @@ int Run(const Settings& settings) {
 }
 
 }  // namespace
+}  // namespace triangulate_command
 
 /// Registers `totalsim triangulate` on root. The returned run() reads the parsed options, so
 /// it must be called only after root.parse() succeeded; it returns the exit status.
 Command AddTriangulateCommand(CLI::App& root) {
+  using namespace triangulate_command;  // NOLINT(google-build-using-namespace): this command's own
+                                        // helpers
   auto settings = std::make_shared<Settings>();
   Command command;
   CLI::App* app = root.add_subcommand(
