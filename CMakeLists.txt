@@ -19,6 +19,12 @@ option(TOTALSIM_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang; preset 
 set(TOTALSIM_TEST_PREFIX "" CACHE STRING
     "Prefix of every ctest name (the asan preset uses asan. so that one ctest run can hold both trees)")
 
+# Unity builds (CMake UNITY_BUILD) for the libraries and the test binaries: most of a file's
+# compile time is parsing the same headers (Eigen, yaml-cpp, JSON, GoogleTest), which a batch
+# of files parses once. OFF compiles every file alone (what an IDE or clang-tidy wants).
+option(TOTALSIM_UNITY_BUILD "Compile the libraries and tests in unity batches" ON)
+set(TOTALSIM_UNITY_BATCH 8 CACHE STRING "library files compiled together in one unity batch")
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 # GNU gold (binutils, always beside g++) links the ~80 test programs several times faster than
@@ -45,6 +51,14 @@ if(TOTALSIM_SANITIZE OR TOTALSIM_FUZZ)
   # never be pulled, because the shared sanitizer runtime already defines weak defaults.
   add_library(totalsim_sanitizer_defaults OBJECT cmake/sanitizer_defaults.cpp)
   link_libraries(totalsim_sanitizer_defaults)
+endif()
+if(TOTALSIM_SANITIZE)
+  # Position-dependent executables: an instrumented totalsim as PIE carries 1.2 million
+  # relative relocations (ASan's metadata of every global), and resolving them was over a
+  # quarter of each start (`totalsim --help` 0.39 s as PIE, 0.28 s without), which the
+  # sanitized CLI tests pay at every one of their runs of the binary.
+  add_compile_options(-fno-pie)
+  add_link_options(-no-pie)
 endif()
 if(TOTALSIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -26,4 +26,10 @@ function(totalsim_component name)
   endif()
   target_include_directories(${name} PUBLIC ${_root})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE totalsim_warnings ${ARG_PRIVATE_DEPS})
+  # Unity batches (TOTALSIM_UNITY_BUILD): the headers (Eigen, yaml-cpp, JSON, the project's
+  # own) are parsed once per batch instead of once per file. A source with its own
+  # COMPILE_OPTIONS (an optimization level) is compiled alone; so is one marked
+  # SKIP_UNITY_BUILD_INCLUSION (ToTal's target clones, the GL back ends).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${TOTALSIM_UNITY_BUILD}
+                        UNITY_BUILD_BATCH_SIZE ${TOTALSIM_UNITY_BATCH})
 endfunction()

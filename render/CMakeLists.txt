@@ -22,3 +22,7 @@ totalsim_component(totalsim_render
   PRIVATE_DEPS ${_backend_deps} PkgConfig::FREETYPE PNG::PNG)
 target_compile_definitions(totalsim_render PRIVATE
   TOTALSIM_HAVE_OSMESA=$<BOOL:${TOTALSIM_HAVE_OSMESA}> TOTALSIM_HAVE_EGL=$<BOOL:${TOTALSIM_HAVE_EGL}>)
+# The back ends and the GL entry-point table see the drivers' own GL and EGL headers, which the
+# drawing code's macros (render/detail/gl.hpp) must never meet: each is compiled on its own.
+set_source_files_properties(osmesa_context.cpp egl_context.cpp gl_entry_points.cpp
+                            offscreen_context.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -20,11 +20,16 @@ if(TOTALSIM_SANITIZE)
   # -O0: the command-line files took 23-50 s each at -O1 under ASan + UBSan.
   target_compile_options(totalsim PRIVATE -O0)
 else()
-  # In the release tree too, the files that only parse options and write reports (CLI11 and
-  # JSON templates: 12-27 s each at -O3) compile at -O1; the per-sample and per-point work
-  # (render_observer, errormap_plots, triangulate_rows, the libraries) keeps the build's level.
-  foreach(_cli place_command render_command run_command sweep_command triangulate_command main
-          errormap_command errormap_report_files)
-    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_cli}.cpp PROPERTIES COMPILE_OPTIONS -O1)
+  # In the release tree too, the files that only parse options, spawn gnuplot and write reports
+  # (CLI11 and JSON templates: 12-27 s each at -O3) compile at -O1; the per-sample and per-point
+  # work (render_observer, errormap_plots, triangulate_rows, the libraries) keeps the build's
+  # level, each file on its own.
+  target_compile_options(totalsim PRIVATE $<$<CONFIG:Release>:-O1>)
+  foreach(_hot render_observer errormap_plots)
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_hot}.cpp PROPERTIES COMPILE_OPTIONS
+                                $<$<CONFIG:Release>:-O3>)
   endforeach()
 endif()
+# The rest in unity batches (CLI11, JSON and the scenario headers parsed once per batch).
+set_target_properties(totalsim PROPERTIES UNITY_BUILD ${TOTALSIM_UNITY_BUILD}
+                      UNITY_BUILD_BATCH_SIZE 4)
