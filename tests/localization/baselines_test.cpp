@@ -16,6 +16,7 @@
 #include "core/geometry.hpp"
 #include "localization/total.hpp"
 #include "test_tolerances.hpp"
+#include "triangulation_fixtures.hpp"
 
 namespace totalsim::localization {
 namespace {
@@ -37,17 +38,7 @@ struct NamedMethod {
   Method solve;
 };
 
-/// Bearings of the beacons from pose (p, theta), computed independently of the library.
-BearingTriplet TrueBearings(const BeaconTriplet& beacons, const Eigen::Vector2d& p, double theta,
-                            RotationDirection rotation = RotationDirection::kCounterClockwise) {
-  BearingTriplet phi{};
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector2d d = beacons[i] - p;
-    phi[i] = std::atan2(d.y(), d.x()) - theta;
-    if (rotation == RotationDirection::kClockwise) phi[i] = -phi[i];
-  }
-  return phi;
-}
+using testing::TrueBearings;
 
 /// Smallest absolute difference of two angles (rad).
 double AngleError(double a, double b) { return std::abs(std::remainder(a - b, kTwoPi)); }
@@ -135,10 +126,7 @@ class SceneGenerator {
   std::mt19937_64 rng_;
 };
 
-/// Largest distance between two beacons (m): the scale of the position tolerance.
-double Spread(const BeaconTriplet& b) {
-  return std::max({(b[0] - b[1]).norm(), (b[1] - b[2]).norm(), (b[2] - b[0]).norm()});
-}
+using testing::Spread;
 
 /// The result is ok, at (p, theta) within the shared tolerances, and carries no 1/|D|.
 void ExpectPose(const TriangulationResult& result, const BeaconTriplet& beacons,

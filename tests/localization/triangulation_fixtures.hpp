@@ -11,12 +11,16 @@
 
 namespace totalsim::localization::testing {
 
-/// Bearings of the beacons seen from (p, theta), counter-clockwise, computed with std::atan2
-/// independently of ExactBearings; not wrapped (any multiple of 2*pi is allowed).
-inline BearingTriplet TrueBearings(const BeaconTriplet& b, const Eigen::Vector2d& p, double theta) {
+/// Bearings of the beacons seen from (p, theta), counter-clockwise (or as a clockwise sensor
+/// reads them), computed with std::atan2 independently of ExactBearings; not wrapped (any
+/// multiple of 2*pi is allowed).
+inline BearingTriplet TrueBearings(
+    const BeaconTriplet& b, const Eigen::Vector2d& p, double theta,
+    RotationDirection rotation = RotationDirection::kCounterClockwise) {
   BearingTriplet phi{};
   for (std::size_t i = 0; i < 3; ++i) {
     phi[i] = std::atan2(b[i].y() - p.y(), b[i].x() - p.x()) - theta;
+    if (rotation == RotationDirection::kClockwise) phi[i] = -phi[i];
   }
   return phi;
 }
