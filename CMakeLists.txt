@@ -23,7 +23,7 @@ set(TOTALSIM_TEST_PREFIX "" CACHE STRING
 # compile time is parsing the same headers (Eigen, yaml-cpp, JSON, GoogleTest), which a batch
 # of files parses once. OFF compiles every file alone (what an IDE or clang-tidy wants).
 option(TOTALSIM_UNITY_BUILD "Compile the libraries and tests in unity batches" ON)
-set(TOTALSIM_UNITY_BATCH 8 CACHE STRING "library files compiled together in one unity batch")
+set(TOTALSIM_UNITY_BATCH 16 CACHE STRING "library files compiled together in one unity batch")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 

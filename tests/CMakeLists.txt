@@ -50,7 +50,7 @@ endfunction()
 # (tests/localization/total_test.cpp -> localization_total_test.TotalTest.*): each file's tests
 # are discovered with a filter on the suites it defines, and no two files may define the same
 # suite. File-local helpers must sit in an anonymous namespace with names unique in the folder.
-set(TOTALSIM_TEST_UNITY_BATCH 4 CACHE STRING
+set(TOTALSIM_TEST_UNITY_BATCH 16 CACHE STRING
     "test files compiled together in one unity batch (1: none)")
 function(totalsim_tests_in_directory)
   cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})

@@ -30,6 +30,13 @@ else()
                                 $<$<CONFIG:Release>:-O3>)
   endforeach()
 endif()
-# The rest in unity batches (CLI11, JSON and the scenario headers parsed once per batch).
+# The rest in unity batches (CLI11, JSON and the scenario headers parsed once per batch). At
+# -O1 (release) in batches of 4: GCC 12 warns falsely (-Wnull-dereference, inside CLI11's
+# split) on some larger batches of these files.
+if(TOTALSIM_SANITIZE)
+  set(_cli_batch ${TOTALSIM_UNITY_BATCH})
+else()
+  set(_cli_batch 4)
+endif()
 set_target_properties(totalsim PROPERTIES UNITY_BUILD ${TOTALSIM_UNITY_BUILD}
-                      UNITY_BUILD_BATCH_SIZE 4)
+                      UNITY_BUILD_BATCH_SIZE ${_cli_batch})
