@@ -46,10 +46,11 @@ class FontAtlas {
 
   /// The glyph of a code point ('?' if the font has none).
   const Glyph& Get(FontFace face, int pixel_size, char32_t code_point);
-  /// Horizontal kerning between two glyph indices (26.6 fixed point).
   /// A shape centred in its bitmap: a disc of diameter size_px, or an 'x' of size_px with
-  /// strokes stroke_px wide. bearing_x/bearing_y are minus half the bitmap size.
+  /// strokes stroke_px wide. bearing_x is minus half the bitmap width and bearing_y plus half
+  /// its height (up positive), so that the pen position is the shape's centre.
   const Glyph& GetSprite(Sprite kind, int size_px, int stroke_px);
+  /// Horizontal kerning between two glyph indices (26.6 fixed point).
   long Kerning(FontFace face, int pixel_size, unsigned left, unsigned right);
   FontMetrics Metrics(FontFace face, int pixel_size);
 
