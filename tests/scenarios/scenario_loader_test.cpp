@@ -157,6 +157,22 @@ TEST(ScenarioLoaderTest, MinFixesAcceptedZeroDisablesTheCheck) {
               HasSubstr("expect.min_fixes_accepted: -1 is out of range [0, inf)"));
 }
 
+// The checks that relate two fields (Scenario::Validate, written by hand, not from the field
+// lists) name the key that is refused, its value and the other field.
+TEST(ScenarioLoaderTest, CrossFieldChecksNameTheKeyItsValueAndTheOtherField) {
+  EXPECT_THAT(LoadError(kMinimal, {{"beacons[1].id", "1"}}),
+              HasSubstr("beacons[1].id: 1 is already the id of beacons[0]; ids must be unique"));
+  // 100 samples at the default 1 ms step cover 0.1 s, less than a 0.5 s bearing age.
+  EXPECT_THAT(LoadError(kMinimal, {{"localization.odometry_buffer_capacity", "100"},
+                                   {"localization.max_bearing_age_s", "0.5"}}),
+              HasSubstr("localization.odometry_buffer_capacity: 100 samples cover 0.1 s at the "
+                        "physics rate, less than max_bearing_age_s (0.5 s)"));
+  EXPECT_THAT(LoadError(kMinimal, {{"expect.kidnap_recovery_s", "2"}}),
+              HasSubstr("expect.kidnap_recovery_s: needs a kidnap: section"));
+  EXPECT_THAT(LoadError(kMinimal, {{"expect.fix_position_rmse_m", "0.1"}}),
+              HasSubstr("expect.fix_position_rmse_m: needs a sensor: section"));
+}
+
 TEST(ScenarioLoaderTest, DegreeValuesAreQuotedAsWritten) {
   EXPECT_EQ(LoadError(kMinimal, {{"robot.start.theta_deg", "360.0000001"}}),
             "x.yaml (--set robot.start.theta_deg=360.0000001): robot.start.theta_deg: "
