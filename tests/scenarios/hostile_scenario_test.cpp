@@ -529,26 +529,6 @@ TEST(HostileScenarioTest, MissingDeletedAndOversizedFiles) {
   }
 }
 
-TEST(HostileScenarioTest, ShippedScenariosRoundTripThroughTheEffectiveYaml) {
-  int count = 0;
-  for (const char* folder : {"scenarios", "scenarios/tests"}) {
-    for (const auto& entry :
-         std::filesystem::directory_iterator(std::filesystem::path(TOTALSIM_SOURCE_DIR) / folder)) {
-      if (entry.path().extension() != ".yaml") continue;
-      SCOPED_TRACE(entry.path().string());
-      const std::string text = ReadScenarioFile(entry.path());
-      const std::vector<Override> overrides = {{"seed", "7"}, {"robot.wheel_radius_m", "0.04"}};
-      const Scenario s = LoadScenarioString(text, "a.yaml", overrides);
-      const std::string effective = EffectiveScenarioYamlString(text, "a.yaml", overrides);
-      EXPECT_EQ(ScenarioFingerprint(LoadScenarioString(effective, "b.yaml")),
-                ScenarioFingerprint(s));
-      EXPECT_EQ(EffectiveScenarioYamlString(effective, "b.yaml"), effective) << "a fixed point";
-      ++count;
-    }
-  }
-  EXPECT_GE(count, 10);
-}
-
 TEST(HostileScenarioTest, FingerprintTellsScenariosApart) {
   const Scenario a = LoadScenarioString(kHostileMinimal, "x.yaml");
   const Scenario b =

@@ -1,6 +1,8 @@
 #pragma once
 /// Helpers shared by the scenario tests.
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,19 @@ inline std::string LoadError(const std::string& yaml, const std::vector<Override
     return e.what();
   }
   return "";
+}
+
+/// Every shipped scenario file (scenarios/*.yaml and scenarios/tests/*.yaml), sorted.
+inline std::vector<std::filesystem::path> ShippedScenarioFiles() {
+  std::vector<std::filesystem::path> files;
+  const std::filesystem::path root = std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios";
+  for (const auto& dir : {root, root / "tests"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 }  // namespace totalsim::scenarios::testing

@@ -36,20 +36,8 @@ TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsAndValidates) {
   EXPECT_GE(count, 3);
 }
 
-/// Every shipped scenario: scenarios/*.yaml and scenarios/tests/*.yaml.
-std::vector<std::filesystem::path> ShippedScenarios() {
-  std::vector<std::filesystem::path> files;
-  const std::filesystem::path root = std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios";
-  for (const auto& dir : {root, root / "tests"}) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-    }
-  }
-  return files;
-}
-
 TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsShortened) {
-  const std::vector<std::filesystem::path> files = ShippedScenarios();
+  const std::vector<std::filesystem::path> files = testing::ShippedScenarioFiles();
   ASSERT_GE(files.size(), 10u);
   for (const std::filesystem::path& file : files) {
     for (const char* duration : {"0.5", "5", "0.0001"}) {
