@@ -293,7 +293,6 @@ py::dict ErrorMapGrids(const py::object& beacons, const std::array<double, 4>& a
 /// A loaded scenario: the file's text as read once, the overrides, and the validated struct.
 struct LoadedScenario {
   fs::path path;
-  std::string text;
   std::vector<sc::Override> overrides;
   sc::Scenario scenario;
   std::vector<std::string> notes;
@@ -320,9 +319,8 @@ std::shared_ptr<LoadedScenario> LoadFile(const fs::path& path,
   loaded->path = path;
   loaded->overrides = std::move(overrides);
   py::gil_scoped_release release;
-  loaded->text = sc::ReadScenarioFile(path);
-  loaded->scenario = sc::LoadScenarioString(loaded->text, path.string(), loaded->overrides,
-                                            {.render = render, .notes = &loaded->notes});
+  loaded->scenario = sc::LoadScenarioFile(path, loaded->overrides,
+                                          {.render = render, .notes = &loaded->notes});
   return loaded;
 }
 
@@ -420,8 +418,6 @@ RunResult Run(const py::object& scenario_in, std::optional<std::uint64_t> seed,
   sc::Scenario scenario = loaded->scenario;
   if (seed) scenario.seed = *seed;
   const std::string file = loaded->path.string();
-  std::vector<sc::Override> resolved = loaded->overrides;
-  resolved.push_back({"seed", std::to_string(scenario.seed)});
 
   std::optional<TemporaryDirectory> temporary;
   if (!out) temporary.emplace();
@@ -438,7 +434,7 @@ RunResult Run(const py::object& scenario_in, std::optional<std::uint64_t> seed,
     options.extra_files.emplace_back(
         "scenario.yaml", "# The effective scenario of this run: " + file +
                              " after --set and --seed.\n" +
-                             sc::EffectiveScenarioYamlString(loaded->text, file, resolved));
+                             sc::EffectiveScenarioYamlOf(scenario, file));
     if (render) {
       renderer.emplace(totalsim::app::PicturePlan::FromScenario(scenario, dir));
       options.observers.push_back(&*renderer);
@@ -634,7 +630,7 @@ Raises ValidationError naming the field, the value and the range. Releases the G
       .def_property_readonly(
           "yaml",
           [](const LoadedScenario& s) {
-            return sc::EffectiveScenarioYamlString(s.text, s.path.string(), s.overrides);
+            return sc::EffectiveScenarioYamlOf(s.scenario, s.path.string());
           },
           "the effective scenario as YAML text (overrides applied)")
       .def("__repr__", [](const LoadedScenario& s) {

@@ -111,18 +111,7 @@ Scenario LoadScenarioFile(const std::filesystem::path& path, const std::vector<O
   return LoadScenarioString(ReadScenarioFile(path), path.string(), overrides, options);
 }
 
-std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,
-                                        const std::vector<Override>& overrides) {
-  // Loaded exactly as a run loads it (the same checks), and written from the field lists.
-  // What is written is the scenario AFTER FitToDuration, i.e. the one that runs: a duration
-  // shorter than one step as that step, no snapshot after the end, every_s 0 when it was longer
-  // than the run, no kidnap (nor expect.kidnap_recovery_s) at or after the end. FitToDuration
-  // changes nothing in a scenario it has fitted, so loading this text gives the same Scenario
-  // bit for bit: the same ScenarioFingerprint, the same RunScenarioFingerprint (which fits
-  // again) and the same run, and loading it draws no "dropped" note again. Writing the
-  // scenario before the fit would also give the same run, but a file that does not say what
-  // ran (the dropped kidnap would still be in it).
-  const Scenario scenario = LoadScenarioString(yaml, source_name, overrides);
+std::string EffectiveScenarioYamlOf(const Scenario& scenario, const std::string& source_name) {
   std::size_t values = 0;
   std::string text;
   try {
@@ -142,6 +131,20 @@ std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string
                                 std::to_string(kMaxScenarioValues) + " a scenario may hold");
   }
   return text;
+}
+
+std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,
+                                        const std::vector<Override>& overrides) {
+  // Loaded exactly as a run loads it (the same checks), and written from the field lists.
+  // What is written is the scenario AFTER FitToDuration, i.e. the one that runs: a duration
+  // shorter than one step as that step, no snapshot after the end, every_s 0 when it was longer
+  // than the run, no kidnap (nor expect.kidnap_recovery_s) at or after the end. FitToDuration
+  // changes nothing in a scenario it has fitted, so loading this text gives the same Scenario
+  // bit for bit: the same ScenarioFingerprint, the same RunScenarioFingerprint (which fits
+  // again) and the same run, and loading it draws no "dropped" note again. Writing the
+  // scenario before the fit would also give the same run, but a file that does not say what
+  // ran (the dropped kidnap would still be in it).
+  return EffectiveScenarioYamlOf(LoadScenarioString(yaml, source_name, overrides), source_name);
 }
 
 std::string EffectiveScenarioYaml(const std::filesystem::path& path,

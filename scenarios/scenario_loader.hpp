@@ -101,6 +101,10 @@ Scenario LoadScenarioString(std::string_view yaml, const std::string& source_nam
                             const std::vector<Override>& overrides = {},
                             const LoadOptions& options = {});
 
+/// As EffectiveScenarioYaml, of a scenario already loaded (and then changed, e.g. its seed):
+/// for a caller that loaded it and should not load it again. source_name names it in messages.
+std::string EffectiveScenarioYamlOf(const Scenario& scenario, const std::string& source_name);
+
 /// As EffectiveScenarioYaml, from YAML text (e.g. the text of ReadScenarioFile, so that a
 /// caller that loads and records a scenario reads the file only once).
 std::string EffectiveScenarioYamlString(std::string_view yaml, const std::string& source_name,

@@ -59,16 +59,15 @@ int Run(const RunArgs& args) {
   }
   Scenario scenario;
   std::vector<Override> overrides;
-  // Read once: scenario.yaml records exactly the text that ran, even if the file is edited.
-  std::string scenario_text;
+  // scenario.yaml is written from this scenario (EffectiveScenarioYamlOf), not from the file:
+  // it records what ran even if the file is edited meanwhile.
   try {
     for (const std::string& assignment : args.overrides) {
       overrides.push_back(ParseOverride(assignment));
     }
-    scenario_text = ReadScenarioFile(args.scenario_file);
     std::vector<std::string> notes;
-    scenario = LoadScenarioString(scenario_text, args.scenario_file, overrides,
-                                  {.render = !args.no_render, .notes = &notes});
+    scenario = LoadScenarioFile(args.scenario_file, overrides,
+                                {.render = !args.no_render, .notes = &notes});
     if (!args.quiet) {
       for (const std::string& note : notes) std::cerr << "totalsim run: note: " << note << "\n";
     }
@@ -87,11 +86,9 @@ int Run(const RunArgs& args) {
   }
   std::string effective_yaml;
   try {
-    std::vector<Override> resolved = overrides;
-    resolved.push_back({"seed", std::to_string(scenario.seed)});
     effective_yaml = "# The effective scenario of this run: " + args.scenario_file +
                      " after --set and --seed.\n" +
-                     EffectiveScenarioYamlString(scenario_text, args.scenario_file, resolved);
+                     EffectiveScenarioYamlOf(scenario, args.scenario_file);
   } catch (const ScenarioError& e) {
     std::cerr << "totalsim run: error: " << e.what() << "\n";
     return kExitUsage;

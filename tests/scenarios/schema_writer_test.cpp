@@ -121,25 +121,15 @@ std::size_t SchemaWriterCountValues(const YAML::Node& node) {
   return count;
 }
 
-std::vector<std::filesystem::path> SchemaWriterShippedScenarios() {
-  std::vector<std::filesystem::path> out;
-  for (const char* folder : {"scenarios", "scenarios/tests"}) {
-    for (const auto& entry :
-         std::filesystem::directory_iterator(std::filesystem::path(TOTALSIM_SOURCE_DIR) / folder)) {
-      if (entry.path().extension() == ".yaml") out.push_back(entry.path());
-    }
-  }
-  return out;
-}
-
 TEST(SchemaWriterTest, ShippedScenariosLoadBackToTheSameScenarioAndAreAFixedPoint) {
-  const std::vector<std::filesystem::path> files = SchemaWriterShippedScenarios();
+  const std::vector<std::filesystem::path> files = testing::ShippedScenarioFiles();
   ASSERT_GE(files.size(), 10u);
   for (const std::filesystem::path& file : files) {
     SCOPED_TRACE(file.string());
     const std::string text = ReadScenarioFile(file);
     for (const std::vector<Override>& overrides :
-         {std::vector<Override>{}, std::vector<Override>{{"seed", "7"}, {"duration_s", "0.5"}}}) {
+         {std::vector<Override>{}, std::vector<Override>{{"seed", "7"}, {"duration_s", "0.5"}},
+          std::vector<Override>{{"seed", "7"}, {"robot.wheel_radius_m", "0.04"}}}) {
       const Scenario s = LoadScenarioString(text, "a.yaml", overrides);
       const std::string effective = EffectiveScenarioYamlString(text, "a.yaml", overrides);
       const Scenario back = LoadScenarioString(effective, "b.yaml");
@@ -147,7 +137,13 @@ TEST(SchemaWriterTest, ShippedScenariosLoadBackToTheSameScenarioAndAreAFixedPoin
       EXPECT_EQ(RunScenarioFingerprint(back), RunScenarioFingerprint(s));
       EXPECT_EQ(EffectiveScenarioYamlString(effective, "b.yaml"), effective) << "a fixed point";
       EXPECT_EQ(schema::WriteScenarioYaml(s), effective);
+      EXPECT_EQ(EffectiveScenarioYamlOf(s, "a.yaml"), effective) << "what run writes";
     }
+    // `run --seed` changes the loaded scenario: the same text as loading with seed=... .
+    Scenario reseeded = LoadScenarioString(text, "a.yaml");
+    reseeded.seed = 7;
+    EXPECT_EQ(EffectiveScenarioYamlOf(reseeded, "a.yaml"),
+              EffectiveScenarioYamlString(text, "a.yaml", {{"seed", "7"}}));
   }
 }
 
