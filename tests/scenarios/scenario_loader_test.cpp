@@ -24,16 +24,14 @@ using testing::LoadError;
 
 TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsAndValidates) {
   int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(
-           std::filesystem::path(TOTALSIM_SOURCE_DIR) / "scenarios")) {
-    if (entry.path().extension() != ".yaml") continue;
-    SCOPED_TRACE(entry.path().string());
-    const Scenario s = LoadScenarioFile(entry.path());
+  for (const std::filesystem::path& file : testing::ShippedScenarioFiles()) {
+    SCOPED_TRACE(file.string());
+    const Scenario s = LoadScenarioFile(file);
     EXPECT_NO_THROW(s.Validate());
-    EXPECT_EQ(s.name, entry.path().stem().string()) << "the name: key should match the file name";
+    EXPECT_EQ(s.name, file.stem().string()) << "the name: key should match the file name";
     ++count;
   }
-  EXPECT_GE(count, 3);
+  EXPECT_GE(count, 10);
 }
 
 TEST(ScenarioLoaderTest, EveryShippedScenarioLoadsShortened) {
