@@ -14,10 +14,15 @@ if [ "${1:-}" = "--fix" ]; then
   "$cf" -i "${files[@]}"
   exit 0
 fi
+# One clang-format for every file (a process per file was 27 s of the test run, against 1 s);
+# only when it finds a difference, a run per file lists which ones.
 bad=()
-for f in "${files[@]}"; do
-  "$cf" --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done
+if ! "$cf" --dry-run --Werror "${files[@]}" >/dev/null 2>&1; then
+  for f in "${files[@]}"; do
+    "$cf" --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
+  done
+  [ ${#bad[@]} -gt 0 ] || bad=("(clang-format failed on the whole list, but on no file alone)")
+fi
 if [ ${#bad[@]} -gt 0 ]; then
   echo "check_format: ${#bad[@]} of ${#files[@]} files differ from .clang-format ($("$cf" --version)):" >&2
   printf '  %s\n' "${bad[@]}" >&2
