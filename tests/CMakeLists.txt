@@ -8,6 +8,12 @@ function(_totalsim_test_target name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} totalsim_test_support GTest::gtest_main GTest::gmock
                                         totalsim_warnings)
   target_compile_options(${name} PRIVATE -O0)
+  # Under the sanitizers the test code has AddressSanitizer but not UBSan's checks (the
+  # libraries and the CLI, the code that ships, keep both): UBSan's instrumentation was a third
+  # of a test batch's compile time (31 s against 21 s for tests/studies).
+  if(TOTALSIM_SANITIZE)
+    target_compile_options(${name} PRIVATE -fno-sanitize=undefined)
+  endif()
 endfunction()
 
 # totalsim_test(name SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, discovered by ctest.
@@ -116,7 +122,7 @@ endif()
 # Every C and C++ file of the repository as .clang-format says (release tree only: once per run).
 if(NOT TOTALSIM_SANITIZE)
   add_test(NAME format.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
-  set_tests_properties(format.clang_format PROPERTIES LABELS "format" COST 100)  # 20 s: early
+  set_tests_properties(format.clang_format PROPERTIES LABELS "format")
 endif()
 
 # Determinism across builds: the same scenario and seed through another build's totalsim (the
