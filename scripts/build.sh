@@ -5,6 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
 scripts/setup.sh
-jobs="$(nproc 2>/dev/null || echo 2)"
+jobs="${TOTALSIM_BUILD_JOBS:-$(nproc 2>/dev/null || echo 2)}"  # TOTALSIM_BUILD_JOBS: parallel compiles
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$jobs"

@@ -3,7 +3,8 @@
 #   release  unit, CLI and scenario tests (-O3, the build users run);
 #   asan     the same tests under AddressSanitizer + UndefinedBehaviorSanitizer (names asan.*),
 #            plus the release-vs-asan trajectory comparison (asan.builds.identical_trajectories);
-#   fuzz     libFuzzer targets (clang-14): kept crash inputs, then a short fuzz run each (fuzz.*).
+#   fuzz     libFuzzer targets (clang-14): kept crash inputs, then a short fuzz run each (fuzz.*);
+#            built beside the asan tree.
 # TOTALSIM_TEST_BUILDS="release" (or any subset) narrows it for a quick local run.
 # The last line printed is ctest's summary line ("100% tests passed, 0 tests failed out of N").
 set -uo pipefail
@@ -15,9 +16,45 @@ for preset in $builds; do
     *) echo "test.sh: TOTALSIM_TEST_BUILDS: unknown build '$preset' (allowed: release asan fuzz)" >&2
        exit 2 ;;
   esac
-  echo "== building $preset ($(date -u +%H:%M:%S))"
-  scripts/build.sh "$preset" || exit $?
 done
+# The fuzz tree (clang, small) builds beside the sanitizer tree, one file at a time, its output
+# in a log printed when it is done: it fills the cores where the other build waits on one long
+# file, a link or a configure step (on a clean clone the fuzz tree took 46 s alone). It starts
+# after the first build, which installs what is missing: two package installs never run at once.
+fuzz_pid=""
+fuzz_log="build/fuzz-build.log"
+start_fuzz_build() {
+  mkdir -p build
+  echo "== building fuzz beside it ($(date -u +%H:%M:%S)); its output: $fuzz_log"
+  TOTALSIM_BUILD_JOBS=1 scripts/build.sh fuzz > "$fuzz_log" 2>&1 &
+  fuzz_pid=$!
+}
+for preset in $builds; do
+  [ "$preset" = fuzz ] && continue
+  echo "== building $preset ($(date -u +%H:%M:%S))"
+  scripts/build.sh "$preset"
+  status=$?
+  if [ "$status" -ne 0 ]; then
+    [ -n "$fuzz_pid" ] && kill "$fuzz_pid" 2>/dev/null
+    exit "$status"
+  fi
+  case " $builds " in
+    *" fuzz "*) [ -z "$fuzz_pid" ] && start_fuzz_build ;;
+  esac
+done
+case " $builds " in
+  *" fuzz "*)
+    [ -z "$fuzz_pid" ] && start_fuzz_build
+    wait "$fuzz_pid"
+    fuzz_status=$?
+    echo "== fuzz build done ($(date -u +%H:%M:%S)), exit $fuzz_status"
+    tail -n 5 "$fuzz_log"
+    if [ "$fuzz_status" -ne 0 ]; then
+      cat "$fuzz_log"
+      exit "$fuzz_status"
+    fi
+    ;;
+esac
 echo "== testing ($(date -u +%H:%M:%S))"
 
 # One ctest run over all the trees: one schedule for both cores, one summary line.
