@@ -164,6 +164,11 @@ class CsvRows {
   std::vector<const char*> names_;
 };
 
+/// The number of lines of a text, the most rows it can hold (a reserve: no copy as it grows).
+std::size_t LineCount(std::string_view text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+}
+
 /// a mod m in [0, m) for m > 0.
 std::int64_t FloorMod(std::int64_t a, std::int64_t m) {
   const std::int64_t r = a % m;
@@ -255,6 +260,7 @@ std::vector<WheelsRow> ParseWheels(std::string_view text, const std::string& nam
   CountUnwrapper right(setup.robot.encoder_counter_bits, setup.robot.encoder_ticks_per_rev,
                        setup_name);
   std::vector<WheelsRow> out;
+  out.reserve(LineCount(text));
   while (rows.Next()) {
     WheelsRow row;
     row.t_s = rows.Number(0);
@@ -282,6 +288,7 @@ std::vector<BearingRow> ParseBearings(std::string_view text, const std::string& 
     ids += std::to_string(b.id);
   }
   std::vector<BearingRow> out;
+  out.reserve(LineCount(text));
   while (rows.Next()) {
     BearingRow row;
     row.t_s = rows.Number(0);

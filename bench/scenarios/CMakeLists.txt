@@ -11,3 +11,7 @@ target_compile_definitions(soak PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_executable(bench_place place_bench.cpp)
 target_link_libraries(bench_place PRIVATE totalsim_studies benchmark::benchmark totalsim_warnings)
 target_compile_definitions(bench_place PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Replay against simulation in one process, and the log parser against a plain C reading.
+add_executable(bench_replay replay_bench.cpp)
+target_link_libraries(bench_replay PRIVATE totalsim_run benchmark::benchmark totalsim_warnings)
+target_compile_definitions(bench_replay PRIVATE TOTALSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
