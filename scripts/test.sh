@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs every test, in one ctest run over three build trees:
 #   release  unit, CLI and scenario tests (-O3, the build users run);
-#   asan     the same tests under AddressSanitizer + UndefinedBehaviorSanitizer (names asan.*),
+#   asan     the same tests, the libraries and the CLI under AddressSanitizer +
+#            UndefinedBehaviorSanitizer, the test code under AddressSanitizer (names asan.*),
 #            plus the release-vs-asan trajectory comparison (asan.builds.identical_trajectories);
 #   fuzz     libFuzzer targets (clang-14): kept crash inputs, then a short fuzz run each (fuzz.*);
 #            built beside the asan tree.

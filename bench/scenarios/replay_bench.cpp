@@ -8,11 +8,11 @@
 //                        point of a sweep by replay costs);
 //   BM_ParseLog          the log's setup.yaml, wheels.csv and bearings.csv texts parsed and
 //                        checked (ParseMeasurementLog: what `localize` reads before replaying);
-//   BM_ParseLogPlainC    the same two CSV texts read by a plain C loop (strtod, strtoll, no
-//                        check, no message): the floor of any reader of this text format.
+//   BM_ParseLogPlainC    the same two CSV texts read by a plain C loop (strtod for every field,
+//                        no check, no message): the anchor of a text reader.
 //
-//   build/release/bench/scenarios/bench_replay --benchmark_repetitions=5 \
-//     --benchmark_report_aggregates_only=true
+//   build/release/bench/scenarios/bench_replay --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
 //
 // Divide the medians by BM_Run60s's for the ratios the README quotes.
 #include <benchmark/benchmark.h>
