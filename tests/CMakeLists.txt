@@ -55,7 +55,8 @@ endfunction()
 # ctest still names each test after its file, <folder>_<file>.<Suite>.<Test>
 # (tests/localization/total_test.cpp -> localization_total_test.TotalTest.*): each file's tests
 # are discovered with a filter on the suites it defines, and no two files may define the same
-# suite. File-local helpers must sit in an anonymous namespace with names unique in the folder.
+# suite. Under the sanitizers the filter makes one ctest test of each file
+# (asan.localization_total_test). File-local helpers must sit in an anonymous namespace with names unique in the folder.
 set(TOTALSIM_TEST_UNITY_BATCH 16 CACHE STRING
     "test files compiled together in one unity batch (1: none)")
 # RELEASE_ONLY names files of the folder left out of the sanitizer tree (slow end-to-end tests
@@ -87,10 +88,21 @@ function(totalsim_tests_in_directory)
       endif()
     endforeach()
     list(APPEND _seen ${_filter_suites})
-    gtest_discover_tests(${_target} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
-                         TEST_PREFIX "${TOTALSIM_TEST_PREFIX}${_folder}_${_stem}."
-                         TEST_FILTER "${_filter}"
-                         PROPERTIES LABELS "${ARG_LABELS}")
+    if(TOTALSIM_SANITIZE)
+      # Under the sanitizers a file's tests run in one process, one ctest test per file
+      # (asan.<folder>_<file>): each process costs 58 ms there (ASan's start, LeakSanitizer's
+      # scan at exit) against 7 ms in release, 50 CPU-seconds over the ~880 tests. The release
+      # tree keeps one process and one ctest name per test.
+      add_test(NAME ${TOTALSIM_TEST_PREFIX}${_folder}_${_stem}
+               COMMAND ${_target} --gtest_filter=${_filter})
+      set_tests_properties(${TOTALSIM_TEST_PREFIX}${_folder}_${_stem} PROPERTIES
+                           LABELS "${ARG_LABELS}")
+    else()
+      gtest_discover_tests(${_target} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
+                           TEST_PREFIX "${TOTALSIM_TEST_PREFIX}${_folder}_${_stem}."
+                           TEST_FILTER "${_filter}"
+                           PROPERTIES LABELS "${ARG_LABELS}")
+    endif()
   endforeach()
 endfunction()
 
