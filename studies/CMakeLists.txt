@@ -7,3 +7,9 @@ totalsim_component(totalsim_studies
   PRIVATE_DEPS yaml-cpp NLopt::nlopt)
 # The version the suite's reports name (junit.xml properties, results.json, report.html).
 target_compile_definitions(totalsim_studies PRIVATE TOTALSIM_VERSION="${PROJECT_VERSION}")
+# Under the sanitizers, -O0 as the command-line code: suites, sweeps, reports and placement's
+# driver are JSON, YAML and file work (the per-point computing is in run/ and localization/,
+# which keep the tree's -O1), and these files took 69 s to compile at -O1 with ASan + UBSan.
+if(TOTALSIM_SANITIZE)
+  target_compile_options(totalsim_studies PRIVATE -O0)
+endif()
