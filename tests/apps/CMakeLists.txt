@@ -1,8 +1,13 @@
 # Tests that run the totalsim binary itself on files (TOTALSIM_CLI_PATH).
 # suite_cli_test.cpp runs in the release tree only: 70 s under the sanitizers for runs that
 # tests/studies/suite_*_test.cpp (library, with a stand-in for `totalsim run`) cover there.
+# So do the three that redraw pictures from run files (render, redraw, video: 39 s there):
+# under ASan most of their time is Mesa's shader compiler allocating through ASan's allocator
+# (a `totalsim render` 0.78 s against 0.25 s), the drawing code is under the sanitizers in
+# tests/render and tests/pictures, and every `run` of run_cli_test draws its snapshots there.
 totalsim_tests_in_directory(DEPS totalsim_localization totalsim_run nlohmann_json::nlohmann_json
-                            LABELS cli RELEASE_ONLY suite_cli_test.cpp)
+                            LABELS cli RELEASE_ONLY suite_cli_test.cpp render_cli_test.cpp
+                            redraw_test.cpp video_test.cpp)
 add_dependencies(apps_tests totalsim)
 # The per-row work of `totalsim triangulate`, tested as a library (the fuzz target's too).
 target_link_libraries(apps_tests PRIVATE totalsim_triangulate_rows)
