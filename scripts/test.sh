@@ -65,7 +65,9 @@ mkdir -p build/all
   for preset in $builds; do echo "subdirs(\"$PWD/build/$preset\")"; done
 } > build/all/CTestTestfile.cmake
 
-jobs="$(nproc 2>/dev/null || echo 2)"
+# One test more than the cores: a test waiting on a child, a signal or Slurm's scheduler leaves
+# its core to the next one (11 s less on the 2-core machine; -j 2 left 24 CPU-seconds idle).
+jobs="$(( $(nproc 2>/dev/null || echo 2) + 1 ))"
 log="build/all/ctest.log"
 ctest --test-dir build/all -j "$jobs" --timeout 900 --output-on-failure 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
