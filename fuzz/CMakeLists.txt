@@ -68,7 +68,9 @@ function(totalsim_fuzz_target name)
     # out-of-memory report under ASan walks every live allocation while the input still runs,
     # which took CI's whole 900 s default. Failing at once keeps that log and CI's time.
     math(EXPR _short_timeout "${TOTALSIM_FUZZ_SECONDS} + 60")
-    set_tests_properties(fuzz.${name}.short PROPERTIES TIMEOUT ${_short_timeout})
+    # COST: started among the first on a clean clone (no timing history), not at the end where
+    # the two would keep one core each while the other tests are done.
+    set_tests_properties(fuzz.${name}.short PROPERTIES TIMEOUT ${_short_timeout} COST 500)
   else()
     set(_exe replay_${name})
     add_executable(${_exe} ${ARG_SOURCES})

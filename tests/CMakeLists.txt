@@ -93,10 +93,18 @@ function(totalsim_tests_in_directory)
       # (asan.<folder>_<file>): each process costs 58 ms there (ASan's start, LeakSanitizer's
       # scan at exit) against 7 ms in release, 50 CPU-seconds over the ~880 tests. The release
       # tree keeps one process and one ctest name per test.
+      # COST, for the order of a clean clone's run (no timing history): the longest first, so
+      # that the many short tests fill the cores at the end. The number of tests of the file
+      # stands for its length, ten times for the CLI's (each starts the program).
+      file(STRINGS ${source} _cases REGEX "^(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)\\(")
+      list(LENGTH _cases _cost)
+      if("cli" IN_LIST ARG_LABELS)
+        math(EXPR _cost "${_cost} * 10")
+      endif()
       add_test(NAME ${TOTALSIM_TEST_PREFIX}${_folder}_${_stem}
                COMMAND ${_target} --gtest_filter=${_filter})
       set_tests_properties(${TOTALSIM_TEST_PREFIX}${_folder}_${_stem} PROPERTIES
-                           LABELS "${ARG_LABELS}")
+                           LABELS "${ARG_LABELS}" COST ${_cost})
     else()
       gtest_discover_tests(${_target} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60
                            TEST_PREFIX "${TOTALSIM_TEST_PREFIX}${_folder}_${_stem}."
