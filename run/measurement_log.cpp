@@ -96,6 +96,15 @@ class CsvRows {
     return true;
   }
 
+  /// An empty vector with room for every row left in the text (no copy as it grows).
+  template <typename Row>
+  std::vector<Row> ReservedRows() const {
+    std::vector<Row> out;
+    const auto rest = text_.substr(std::min(offset_, text_.size()));
+    out.reserve(static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n')) + 1);
+    return out;
+  }
+
   /// Whether column c (an index into required, then optional) is in the file.
   bool Has(std::size_t c) const { return columns_[c] != kAbsent; }
 
@@ -163,11 +172,6 @@ class CsvRows {
   std::vector<std::size_t> columns_;
   std::vector<const char*> names_;
 };
-
-/// The number of lines of a text, the most rows it can hold (a reserve: no copy as it grows).
-std::size_t LineCount(std::string_view text) {
-  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
-}
 
 /// a mod m in [0, m) for m > 0.
 std::int64_t FloorMod(std::int64_t a, std::int64_t m) {
@@ -259,8 +263,7 @@ std::vector<WheelsRow> ParseWheels(std::string_view text, const std::string& nam
                       setup_name);
   CountUnwrapper right(setup.robot.encoder_counter_bits, setup.robot.encoder_ticks_per_rev,
                        setup_name);
-  std::vector<WheelsRow> out;
-  out.reserve(LineCount(text));
+  std::vector<WheelsRow> out = rows.ReservedRows<WheelsRow>();
   while (rows.Next()) {
     WheelsRow row;
     row.t_s = rows.Number(0);
@@ -287,8 +290,7 @@ std::vector<BearingRow> ParseBearings(std::string_view text, const std::string& 
     if (!ids.empty()) ids += ", ";
     ids += std::to_string(b.id);
   }
-  std::vector<BearingRow> out;
-  out.reserve(LineCount(text));
+  std::vector<BearingRow> out = rows.ReservedRows<BearingRow>();
   while (rows.Next()) {
     BearingRow row;
     row.t_s = rows.Number(0);
