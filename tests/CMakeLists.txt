@@ -28,9 +28,12 @@ function(totalsim_test name)
 endfunction()
 
 # The test suites (first argument of TEST, TEST_F, TEST_P, TYPED_TEST) that source defines, as a
-# GoogleTest filter: "Suite.*:*/Suite.*" for each (the second form names parameterized tests).
+# GoogleTest filter: "Suite.*:*/Suite.*" for each (the second form names parameterized tests);
+# ${out_var}_suites the suites, ${out_var}_count the number of those lines (its tests' count).
 function(_totalsim_suite_filter source out_var)
   file(STRINGS ${source} _lines REGEX "^(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)\\(")
+  list(LENGTH _lines _count)
+  set(${out_var}_count ${_count} PARENT_SCOPE)
   set(_suites "")
   foreach(line ${_lines})
     string(REGEX REPLACE "^[A-Z_]+\\( *([A-Za-z0-9_]+) *,.*" "\\1" _suite "${line}")
@@ -56,7 +59,8 @@ endfunction()
 # (tests/localization/total_test.cpp -> localization_total_test.TotalTest.*): each file's tests
 # are discovered with a filter on the suites it defines, and no two files may define the same
 # suite. Under the sanitizers the filter makes one ctest test of each file
-# (asan.localization_total_test). File-local helpers must sit in an anonymous namespace with names unique in the folder.
+# (asan.localization_total_test). File-local helpers must sit in an anonymous namespace with
+# names unique in the folder.
 set(TOTALSIM_TEST_UNITY_BATCH 16 CACHE STRING
     "test files compiled together in one unity batch (1: none)")
 # RELEASE_ONLY names files of the folder left out of the sanitizer tree (slow end-to-end tests
@@ -96,8 +100,7 @@ function(totalsim_tests_in_directory)
       # COST, for the order of a clean clone's run (no timing history): the longest first, so
       # that the many short tests fill the cores at the end. The number of tests of the file
       # stands for its length, ten times for the CLI's (each starts the program).
-      file(STRINGS ${source} _cases REGEX "^(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)\\(")
-      list(LENGTH _cases _cost)
+      set(_cost ${_filter_count})
       if("cli" IN_LIST ARG_LABELS)
         math(EXPR _cost "${_cost} * 10")
       endif()
