@@ -21,7 +21,10 @@ if ! "$cf" --dry-run --Werror "${files[@]}" >/dev/null 2>&1; then
   for f in "${files[@]}"; do
     "$cf" --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
   done
-  [ ${#bad[@]} -gt 0 ] || bad=("(clang-format failed on the whole list, but on no file alone)")
+  if [ ${#bad[@]} -eq 0 ]; then
+    echo "check_format: $cf failed on the list of ${#files[@]} files, but on none of them alone" >&2
+    exit 1
+  fi
 fi
 if [ ${#bad[@]} -gt 0 ]; then
   echo "check_format: ${#bad[@]} of ${#files[@]} files differ from .clang-format ($("$cf" --version)):" >&2

@@ -22,6 +22,8 @@ done
 # in a log printed when it is done: it fills the cores where the other build waits on one long
 # file, a link or a configure step (on a clean clone the fuzz tree took 46 s alone). It starts
 # after the first build, which installs what is missing: two package installs never run at once.
+with_fuzz=false
+case " $builds " in *" fuzz "*) with_fuzz=true ;; esac
 fuzz_pid=""
 fuzz_log="build/fuzz-build.log"
 start_fuzz_build() {
@@ -39,23 +41,19 @@ for preset in $builds; do
     [ -n "$fuzz_pid" ] && kill "$fuzz_pid" 2>/dev/null
     exit "$status"
   fi
-  case " $builds " in
-    *" fuzz "*) [ -z "$fuzz_pid" ] && start_fuzz_build ;;
-  esac
+  if $with_fuzz && [ -z "$fuzz_pid" ]; then start_fuzz_build; fi
 done
-case " $builds " in
-  *" fuzz "*)
-    [ -z "$fuzz_pid" ] && start_fuzz_build
-    wait "$fuzz_pid"
-    fuzz_status=$?
-    echo "== fuzz build done ($(date -u +%H:%M:%S)), exit $fuzz_status"
-    tail -n 5 "$fuzz_log"
-    if [ "$fuzz_status" -ne 0 ]; then
-      cat "$fuzz_log"
-      exit "$fuzz_status"
-    fi
-    ;;
-esac
+if $with_fuzz; then
+  [ -n "$fuzz_pid" ] || start_fuzz_build  # the fuzz tree alone
+  wait "$fuzz_pid"
+  fuzz_status=$?
+  echo "== fuzz build done ($(date -u +%H:%M:%S)), exit $fuzz_status"
+  tail -n 5 "$fuzz_log"
+  if [ "$fuzz_status" -ne 0 ]; then
+    cat "$fuzz_log"
+    exit "$fuzz_status"
+  fi
+fi
 echo "== testing ($(date -u +%H:%M:%S))"
 
 # One ctest run over all the trees: one schedule for both cores, one summary line.
